@@ -1,0 +1,53 @@
+"""The `dribble` command line.
+
+Each subcommand lives in its own module providing `register(subparsers)`; the module's handler receives the parsed
+arguments and returns an exit code. User errors (`DribbleError`) are printed as one line, never as a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import sys
+
+from dribble.errors import DribbleError
+
+# Modules that register subcommands, in --help order.
+COMMAND_MODULES: tuple[str, ...] = (
+    "dribble.cli.config_cmd",
+    "dribble.cli.bench_cmd",
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="dribble",
+        description="NAO ball dribbling (Leottau et al., RoboCup 2014): behaviour, motion, simulator and tools.")
+    parser.add_argument("-v", "--verbose", action="count", default=0, help="more log output on stderr")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for name in COMMAND_MODULES:
+        importlib.import_module(name).register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.WARNING - 10 * min(args.verbose, 2), stream=sys.stderr,
+                        format="%(levelname)s %(name)s: %(message)s")
+    try:
+        return int(args.handler(args) or 0)
+    except DribbleError as exc:
+        print(f"dribble: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("dribble: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,5 @@
+import sys
+
+from dribble.cli import main
+
+sys.exit(main())

@@ -1,0 +1,1 @@
+"""The cognition/motion loop: tasks, latest-value buffers, clocks, timing statistics, watchdog and drivers."""

@@ -15,6 +15,7 @@ Schema field metadata (see `param`): ``lo``/``hi`` inclusive bounds, ``gt`` excl
 
 from __future__ import annotations
 
+import collections.abc
 import dataclasses
 import difflib
 import math
@@ -164,7 +165,7 @@ def _describe(tp: Any, meta: Mapping) -> str:
         if len(args) == 2 and args[1] is Ellipsis:
             return f"a list of {_describe(args[0], {})}s"
         return f"a list of {len(args)} {_describe(args[0], {})}s"
-    if origin is dict:
+    if origin in (dict, collections.abc.Mapping):
         return f"a mapping of names to {_describe(args[1], {})}"
     if dataclasses.is_dataclass(tp):
         return f"a mapping ({tp.__name__})"
@@ -207,7 +208,7 @@ class _Builder:
             return value
         if dataclasses.is_dataclass(tp):
             return self.build_dataclass(tp, value, path)
-        if origin is dict:
+        if origin in (dict, collections.abc.Mapping):
             if not isinstance(value, dict):
                 raise self.error(path, f"expected {expected}, got {_shown(value)}")
             return types.MappingProxyType(

@@ -1,0 +1,61 @@
+"""The learned Q-table as the robot's continuous pushing policy (paper §3.2), and its .npz file format.
+
+The greedy action of each ρ-state gives a speed vx*(ρ_i); between the state centres the policy interpolates
+linearly, vx(ρ) = interp(ρ, ρ_i, vx*(ρ_i)), which turns the 55-pair M1 table into a continuous function (Fig. 5).
+Files hold the Q-table, the model name and a JSON metadata string; loaded with allow_pickle=False.
+"""
+
+from __future__ import annotations
+
+import json
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from behaviour.rl.models import DiscreteModel, load_mdp
+from dribble.errors import ConfigError
+
+POLICY_FORMAT = 1
+
+
+class InterpolatedPolicy:
+    def __init__(self, model: DiscreteModel, Q: np.ndarray, metadata: dict | None = None):
+        if model.spec.action_kind != "vx" or len(model.spec.features) != 1 or model.spec.features[0].name != "rho":
+            raise ConfigError(f"model {model.name}: the interpolated policy needs a rho-only state and vx actions")
+        if Q.shape != (model.n_states, model.n_actions):
+            raise ConfigError(f"Q-table shape {Q.shape} does not match model {model.name} "
+                              f"({model.n_states} x {model.n_actions})")
+        self.model = model
+        self.Q = Q
+        self.metadata = metadata or {}
+        self.rho_centres = np.asarray(model.spec.features[0].values, dtype=float)
+        actions = np.asarray(model.spec.actions, dtype=float)
+        self.vx_greedy = actions[Q.argmax(axis=1)]
+
+    def vx(self, rho: float) -> float:
+        """Continuous greedy speed (mm/s) at robot–ball distance ρ (mm), clamped at the outer state centres."""
+        return float(np.interp(rho, self.rho_centres, self.vx_greedy))
+
+    def save(self, path: Path) -> None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        meta = {"format": POLICY_FORMAT, **self.metadata}
+        np.savez(path, Q=self.Q, model=np.array(self.model.name), metadata=np.array(json.dumps(meta)))
+
+    @classmethod
+    def load(cls, path: Path) -> "InterpolatedPolicy":
+        try:
+            with np.load(path, allow_pickle=False) as f:
+                Q = np.asarray(f["Q"], dtype=float)
+                name = str(f["model"])
+                meta = json.loads(str(f["metadata"]))
+        except FileNotFoundError:
+            raise ConfigError(f"{path}: policy file not found") from None
+        except (KeyError, ValueError, OSError, zipfile.BadZipFile, json.JSONDecodeError) as exc:
+            raise ConfigError(f"{path}: not a policy file ({exc})") from None
+        if meta.get("format") != POLICY_FORMAT:
+            raise ConfigError(f"{path}: policy format {meta.get('format')!r} is not supported "
+                              f"(this version reads format {POLICY_FORMAT})")
+        if not np.all(np.isfinite(Q)):
+            raise ConfigError(f"{path}: Q-table holds non-finite values")
+        return cls(DiscreteModel.named(name, load_mdp()), Q, meta)

@@ -92,18 +92,21 @@ class Loop:
         self.cognition = cognition
         self.percepts = percepts
         self.observers = tuple(observers)
-        self.channels = Channels()
-        self.events = EventLog(self.observers)
+        #: False: the caller opens the backend once and resets it between lockstep runs (episodes)
+        self.manage_backend = True
         self.period_ns = int(round(1e9 / backend.rate_hz))
         self.cognition_hz = Fraction(self.cfg.cognition_hz).limit_denominator(1000)
-        deadline_ns = int(self.cfg.deadline_ms * 1e6)
-        self.motion_timer = FrameTimer(self.cfg.timing_window, deadline_ns, self.period_ns)
-        cog_period = int(round(1e9 / self.cfg.cognition_hz))
-        self.cognition_timer = FrameTimer(max(100, self.cfg.timing_window // 3), cog_period, cog_period)
         self.motion: Optional[MotionTask] = None
         self.cognition_task: Optional[CognitionTask] = None
 
     def _tasks(self, clock) -> tuple[MotionTask, CognitionTask]:
+        """Fresh tasks, buffers, timers and event log for one run (a run never sees a previous run's values)."""
+        self.channels = Channels()
+        self.events = EventLog(self.observers)
+        deadline_ns = int(self.cfg.deadline_ms * 1e6)
+        self.motion_timer = FrameTimer(self.cfg.timing_window, deadline_ns, self.period_ns)
+        cog_period = int(round(1e9 / self.cfg.cognition_hz))
+        self.cognition_timer = FrameTimer(max(100, self.cfg.timing_window // 3), cog_period, cog_period)
         watchdog = Watchdog(int(self.cfg.watchdog_timeout_ms * 1e6))
         motion = MotionTask(self.hal, self.engine, self.channels, clock, watchdog, self.motion_timer, self.events,
                             self.cfg.read_timeout_ms * 1e-3, self.observers)
@@ -116,18 +119,23 @@ class Loop:
             stop: Optional[threading.Event] = None, done: Optional[Callable[[], bool]] = None) -> RunResult:
         if self.cfg.clock == "lockstep":
             return self.run_lockstep(frames=frames, duration_s=duration_s, stop=stop, done=done)
+        if not self.manage_backend:
+            raise ValueError("a realtime run opens and closes its backend itself")
         return self.run_realtime(frames=frames, duration_s=duration_s, stop=stop, done=done)
 
     # -- lockstep ------------------------------------------------------------------------------------------------
     def run_lockstep(self, *, frames: Optional[int] = None, duration_s: Optional[float] = None,
-                     stop: Optional[threading.Event] = None, done: Optional[Callable[[], bool]] = None) -> RunResult:
+                     stop: Optional[threading.Event] = None, done: Optional[Callable[[], bool]] = None,
+                     settle: bool = True) -> RunResult:
+        """`settle=False` skips the final ramp to a stand (an episode whose world is reset right after)."""
         clock = SimClock()
         motion, cognition = self._tasks(clock)
         stop = stop or threading.Event()
         limit = _frame_limit(frames, duration_s, self.period_ns)
         num, den = self.cognition_hz.numerator, self.cognition_hz.denominator
         wall0 = time.perf_counter()
-        self.hal.open("lockstep")
+        if self.manage_backend:
+            self.hal.open("lockstep")
         stopped_by = "frames"
         k = 0
         next_cog = 0
@@ -152,9 +160,10 @@ class Loop:
                         next_cog += 1
                 motion.step()
                 k += 1
-            standing = self._shutdown_lockstep(clock, motion, k)
+            standing = self._shutdown_lockstep(clock, motion, k) if settle else bool(self.engine.is_standing)
         finally:
-            self.hal.close()
+            if self.manage_backend:
+                self.hal.close()
         return self._result("lockstep", stopped_by, motion, cognition, clock.now_ns() * 1e-9,
                             time.perf_counter() - wall0, standing)
 

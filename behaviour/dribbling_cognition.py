@@ -1,0 +1,112 @@
+"""The dribbling engine as the cognition of the loop (paper §3.2).
+
+Per cognition frame: world model (ball Kalman filter, robot pose) → geometry → foot selector + virtual ball →
+either the FLC alignment (outside the pushing zone) or, inside it, vx from the pushing controller (the
+interpolated Q-policy) with vy, vθ still from the FLC. When the ball has not been seen for a while the robot stops,
+sweeps its head and then turns toward where the ball was last seen, and resumes when it is found again.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Optional, Sequence
+
+from behaviour.alignment import AlignmentBehaviour
+from behaviour.ball_filter import BallFilter
+from behaviour.dribbling_settings import DribblingSettings
+from behaviour.head_control import HeadControl
+from behaviour.pose_filter import PoseFilter
+from behaviour.push_control import PushController, load_policy_controller
+from behaviour.pushing_zone import PushingZone
+from behaviour.rl.models import Observation
+from behaviour.settings import BehaviourSettings
+from dribble.representations import (BallModel, BallPercept, BehaviourMode, BehaviourState, MotionMode,
+                                     MotionRequest, Odometry, RobotPose, SensorFrame)
+from dribble.runtime.tasks import CognitionOutput
+
+
+class DribblingCognition:
+    def __init__(self, behaviour: BehaviourSettings, dribbling: DribblingSettings,
+                 push: Optional[PushController] = None):
+        self.b = behaviour
+        self.d = dribbling
+        self.ball_filter = BallFilter(behaviour.ball_filter)
+        self.pose_filter = PoseFilter(behaviour.pose_filter)
+        self.head = HeadControl(behaviour.head)
+        self.alignment = AlignmentBehaviour(behaviour)
+        self.zone = PushingZone(dribbling.zone)
+        self.push = push if push is not None else load_policy_controller(dribbling.policy)
+        self.vx_now = 0.0
+        self.last_gamma = 0.0
+        self.lost_since_ns: Optional[int] = None
+        self.mode = BehaviourMode.STAND
+
+    def reset(self) -> None:
+        self.ball_filter.reset()
+        self.pose_filter.reset()
+        self.head.reset()
+        self.alignment.reset()
+        self.zone.reset()
+        self.push.reset()
+        self.vx_now = 0.0
+        self.last_gamma = 0.0
+        self.lost_since_ns = None
+        self.mode = BehaviourMode.STAND
+
+    def update(self, t_ns: int, frame: Optional[SensorFrame], odometry: Optional[Odometry],
+               percepts: Sequence[object]) -> CognitionOutput:
+        odo = odometry if odometry is not None else Odometry(t_ns=t_ns, x=0.0, y=0.0, theta=0.0)
+        balls = [p for p in percepts if isinstance(p, BallPercept)]
+        poses = [p for p in percepts if isinstance(p, RobotPose)]
+        ball = self.ball_filter.update(t_ns, odo, balls)
+        pose = self.pose_filter.update(t_ns, odo, poses)
+        head_yaw, head_pitch = self.head.update(t_ns, ball)
+        if not ball.valid or pose is None:
+            return self._search(t_ns, ball, head_yaw, head_pitch)
+        self.lost_since_ns = None
+        out = self.alignment.step(ball, pose)
+        self.last_gamma = out.ball.gamma
+        cmd = out.command
+        rl_state = rl_action = -1
+        pushing = self.d.mode == "push_only" or self.zone.update(out.virtual)
+        vx = cmd.vx
+        if pushing:
+            obs = Observation(rho=out.ball.rho, vb=ball.vx, vx=self.vx_now)
+            decision = self.push.decide(t_ns, obs)
+            vx, rl_state, rl_action = decision.vx, decision.rl_state, decision.rl_action
+        self.vx_now = vx
+        self.mode = BehaviourMode.PUSH if pushing else BehaviourMode.ALIGN
+        request = MotionRequest(t_ns=t_ns, mode=MotionMode.WALK, vx=vx, vy=cmd.vy, vtheta=cmd.vtheta,
+                                head_yaw=head_yaw, head_pitch=head_pitch)
+        g = out.ball
+        state = BehaviourState(t_ns=t_ns, mode=self.mode, rho=g.rho, gamma=g.gamma, phi=g.phi, alpha=g.alpha,
+                               psi=g.psi, selected_foot=out.foot, virtual_ball=out.virtual_ball, rl_state=rl_state,
+                               rl_action=rl_action)
+        return CognitionOutput(request, state, ball)
+
+    def _search(self, t_ns: int, ball: BallModel, head_yaw: float, head_pitch: float) -> CognitionOutput:
+        if self.lost_since_ns is None:
+            self.lost_since_ns = t_ns
+        self.zone.reset()
+        self.vx_now = 0.0
+        lost_s = (t_ns - self.lost_since_ns) * 1e-9
+        turning = lost_s >= self.d.search.turn_after_s
+        vtheta = math.copysign(math.radians(self.d.search.turn_speed_deg_s), self.last_gamma) if turning else 0.0
+        self.mode = BehaviourMode.SEARCH
+        request = MotionRequest(t_ns=t_ns, mode=MotionMode.WALK if turning else MotionMode.STAND, vx=0.0, vy=0.0,
+                                vtheta=vtheta, head_yaw=head_yaw, head_pitch=head_pitch)
+        state = BehaviourState(t_ns=t_ns, mode=self.mode, rho=0.0, gamma=0.0, phi=0.0, alpha=0.0, psi=0.0,
+                               selected_foot=self.alignment.selector.foot, virtual_ball=(0.0, 0.0), rl_state=-1,
+                               rl_action=-1)
+        return CognitionOutput(request, state, ball)
+
+
+def create_cognition(settings, push: Optional[PushController] = None,
+                     policy: Optional[str] = None) -> DribblingCognition:
+    """The dribbling cognition from the whole Settings (sections `behaviour` and `dribbling`); `policy` names
+    another pushing policy file than `dribbling.policy` (what-if replays)."""
+    dribbling = settings.dribbling
+    if policy is not None:
+        import dataclasses
+        dribbling = dataclasses.replace(dribbling, policy=policy)
+    return DribblingCognition(settings.behaviour, dribbling, push)

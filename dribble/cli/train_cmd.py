@@ -1,0 +1,64 @@
+"""`dribble train`: learn the ball-pushing policy with SARSA(λ) (paper §2.3, Fig. 4)."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shlex
+import sys
+from pathlib import Path
+
+from dribble.cli.common import add_config_arguments, add_json_argument, print_json
+from dribble.errors import DribbleError
+
+
+def register(sub) -> None:
+    p = sub.add_parser("train", help="train the ball-pushing agent (SARSA(lambda), models M1/M2, rewards R1/R2)",
+                       description="K independent runs of N episodes of the 1-D ball-pushing task (scene 1), spread "
+                                   "over the cores; each finished run is saved at once (interrupt and call again "
+                                   "to resume). Writes per-episode CSV, Q-tables (.npz), learning curves with 95%% "
+                                   "confidence intervals and a results file.")
+    p.add_argument("--model", choices=("M1", "M2"), default="M1")
+    p.add_argument("--reward", choices=("R1", "R2"), default="R1")
+    p.add_argument("--all", action="store_true", help="all four model/reward combinations, one figure")
+    p.add_argument("--episodes", type=int, default=100, help="episodes per run (default 100)")
+    p.add_argument("--runs", type=int, default=10, help="independent runs (default 10)")
+    p.add_argument("--sim", choices=("kinematic", "pybullet"), default="kinematic")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", type=Path, required=True, metavar="DIR")
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="parallel processes (default: cores)")
+    p.add_argument("--timeout-s", type=float, default=150.0, help="episode timeout (s)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_config_arguments(p)
+    add_json_argument(p)
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from dribble.settings import load_settings
+    from dribble.train.report import write_report
+    from dribble.train.runner import COMBOS, TrainSpec, train
+    if args.episodes < 1 or args.runs < 1:
+        raise DribbleError("--episodes and --runs must be at least 1")
+    load_settings(args.robot, args.location, args.scenario, args.config)  # fail early on bad configuration
+    combos = COMBOS if args.all else ((args.model, args.reward),)
+    specs = [TrainSpec(model=m, reward=r, episodes=args.episodes, runs=args.runs, sim=args.sim, seed=args.seed,
+                       out=str(args.out), timeout_s=args.timeout_s, robot=args.robot, location=args.location,
+                       scenario=args.scenario, config=tuple(args.config)) for m, r in combos]
+    try:
+        done = train(specs, args.workers, show_progress=not args.no_progress and not args.json)
+    except KeyboardInterrupt:
+        print("dribble train: interrupted; finished runs are kept in "
+              f"{args.out} (call again to resume)", file=sys.stderr)
+        return 130
+    command = "dribble " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    summary = write_report(args.out, [s.combo for s in specs], command)
+    if args.json:
+        print_json({"out": str(args.out), "runs_trained_now": len(done), "summary": summary})
+    else:
+        for combo, e in summary.items():
+            print(f"{combo}: {e['runs']} runs x {e['episodes']} episodes; final time {e['final_time_s']:.1f} s, "
+                  f"faults {e['final_faults_pct']:.1f} %, F {e['final_fitness']:.0f}, "
+                  f"converged at episode {e['convergence_episode']}")
+        print(f"results: {args.out / 'results.md'}")
+    return 0

@@ -1,0 +1,1 @@
+"""Training of the ball-pushing agent (`dribble train`): runs, results, learning curves."""

@@ -215,7 +215,32 @@ class GroundTruth(Representation):
     torso_tilt: float = field(unit="rad", doc="angle between torso z axis and world vertical")
 
 
+@dataclass(frozen=True, slots=True)
+class EpisodeSummary(Representation):
+    """The result of one episode (scene run): outcome and performance indices, for logs and reports."""
+
+    t_ns: int = field(unit="ns", doc="time the episode ended")
+    episode: int = field(doc="episode index within the run")
+    scene: str = field(doc="scene name")
+    outcome: str = field(doc="why the episode ended, e.g. success, timeout, ball_out, fall")
+    success: bool
+    time_s: float = field(unit="s", doc="episode duration")
+    faults_pct: float = field(unit="%", doc="share of time with a fault (e.g. ball too far from the robot)")
+    final_psi: float = field(unit="mm", doc="ball-target distance at the end")
+
+
+@dataclass(frozen=True, slots=True)
+class CognitionInput(Representation):
+    """Marker of one cognition frame's inputs (written before its percepts and outputs; for exact log replay)."""
+
+    t_ns: int = field(unit="ns", doc="cognition frame time")
+    frame: int = field(doc="cognition frame counter (every call of cognition.update)")
+    sensor_t_ns: int | None = field(unit="ns", doc="t_ns of the SensorFrame used, null if none yet")
+    odometry_t_ns: int | None = field(unit="ns", doc="t_ns of the Odometry used, null if none yet")
+    percepts: int = field(doc="number of new percepts given to this frame (logged right after this marker)")
+
+
 ALL_REPRESENTATIONS: tuple[type[Representation], ...] = (
     SensorFrame, JointRequest, MotionRequest, Odometry, BallPercept, RobotPose, BallModel, BehaviourState,
-    SafetyEvent, LoopTiming, GroundTruth,
+    SafetyEvent, LoopTiming, GroundTruth, EpisodeSummary, CognitionInput,
 )

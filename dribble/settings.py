@@ -19,6 +19,11 @@ from typing import Literal, Sequence
 
 from dribble.configloader import Layer, Merged, build, merge_layers, param, read_layer
 from dribble.errors import ConfigError
+from behaviour.dribbling_settings import DribblingSettings
+from behaviour.settings import BehaviourSettings
+from motion.walk_params import WalkingSettings
+from sim_backend.reality_gap import RealityGapSettings
+from sim_backend.settings import PybulletSettings
 
 CONF_DIR = Path(__file__).resolve().parent / "conf"
 DEFAULT = "Default"
@@ -56,6 +61,7 @@ class BackendSettings:
 
     name: str = param(doc="registry name: memory, pybullet, lola, can")
     memory: MemoryBackendSettings
+    pybullet: PybulletSettings
 
 
 @dataclass(frozen=True)
@@ -71,6 +77,7 @@ class StandSettings:
 class MotionSettings:
     engine: Literal["stand", "walk"]
     stand: StandSettings
+    walking: WalkingSettings
 
 
 @dataclass(frozen=True)
@@ -80,6 +87,9 @@ class Settings:
     loop: LoopSettings
     backend: BackendSettings
     motion: MotionSettings
+    behaviour: BehaviourSettings
+    dribbling: DribblingSettings
+    sim_gap: RealityGapSettings
 
 
 @dataclass(frozen=True)

@@ -51,6 +51,9 @@ class SimSession:
         self.settings = simulation_settings(settings)
         self.backend = create_backend(self.settings, "pybullet")
         self.engine = create_engine(self.settings)
+        if self.settings.sim_gap.enabled:
+            from sim_backend.reality_gap import GapEngine
+            self.engine = GapEngine(self.engine, self.settings.sim_gap)
         self.cognition = cognition
         self.loop = Loop(self.settings.loop, self.backend, self.engine, cognition,
                          percepts=None, observers=observers)

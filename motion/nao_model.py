@@ -10,8 +10,8 @@ Sources (numbers are facts, read from the documents named; see ../shared/referen
 The second half of the module is the body model (link tree with masses, CoMs, inertias; foot sole, FSRs,
 cameras, IMU), used by motion.kinematics and by the simulator's URDF builder.
 
-Units: rad and rad/s; lengths mm, masses kg. This module depends on nothing but the standard library so every package (hal, motion,
-sim_backend) can import it, on the robot too.
+Units: rad and rad/s; lengths mm, masses kg. This module depends on nothing but the standard library, so every
+package (hal, motion, sim_backend) can import it, on the robot too.
 """
 
 from __future__ import annotations

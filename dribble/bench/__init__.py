@@ -6,5 +6,11 @@ JSON object with --json). Modules are imported only when their benchmark is chos
 
 BENCHMARKS: dict[str, tuple[str, str]] = {
     # name: (module, one-line description)
+    "kinematic": ("dribble.bench.kinematic", "kinematic walk + ball model speed (simulated s per wall s)"),
+    "log": ("dribble.bench.log", "MCAP recording cost per motion frame and log replay speed"),
     "loop": ("dribble.bench.loop", "framework overhead per motion frame (loop, buffers, watchdog, timing)"),
+    "sim": ("sim_backend.bench", "full simulated stack (pybullet + walking engine + loop) real-time factor, reset time"),
+    "motion": ("motion.bench", "walking engine + inverse kinematics cost per motion frame (mixed requests)"),
+    "train": ("dribble.bench.train", "ball-pushing training speed: kinematic episodes/min, pybullet episode wall time"),
+    "demo": ("dribble.bench.demo", "wall time and real-time factor of a `dribble demo` run"),
 }

@@ -15,8 +15,14 @@ from dribble.errors import DribbleError
 
 # Modules that register subcommands, in --help order.
 COMMAND_MODULES: tuple[str, ...] = (
+    "dribble.cli.demo_cmd",
     "dribble.cli.config_cmd",
     "dribble.cli.bench_cmd",
+    "dribble.cli.sim_cmd",
+    "dribble.cli.log_cmd",
+    "dribble.cli.tune_flc_cmd",
+    "dribble.cli.train_cmd",
+    "dribble.cli.validate_cmd",
 )
 
 

@@ -17,6 +17,27 @@ backend:
     joint_time_constant_ms: 20.0
     angle_noise_std_rad: 0.0005
     seed: 0
+  pybullet:                  # the simulated NAO (sim_backend; physics choice measured in sim_backend/README.md)
+    rate_hz: 100.0
+    substeps: 1                # physics dt = 1 / (rate_hz * substeps) = 1/100 s (table in sim_backend/README.md)
+    solver_iterations: 50
+    motor_gain_per_s: 50.0     # kp = K * dt (0.5, as 1/200 s with K = 100)
+    contact_breaking_threshold_mm: 2.0
+    leg_torque_nm: 3.3         # motor force at stiffness 1
+    upper_body_torque_nm: 2.0
+    field: paper_6x4           # paper_6x4 | spl_9x6
+    ball: orange_65mm          # orange_65mm (paper, 2014) | spl_100mm
+    calibration_file: calibration/sim_default.yaml
+    seed: 0
+    gui: false
+    scene:                     # field frame, mm / deg
+      robot_x_mm: -2000.0
+      robot_y_mm: 0.0
+      robot_theta_deg: 0.0
+      ball_x_mm: -1500.0
+      ball_y_mm: 0.0
+      randomise_xy_mm: 0.0
+      randomise_theta_deg: 0.0
 
 motion:
   engine: stand              # stand | walk
@@ -24,3 +45,101 @@ motion:
     max_joint_speed_rad_s: 1.0
     stiffness: 0.8
     settled_tolerance_rad: 0.01
+  walking:                   # omnidirectional walk (motion/walking_engine.py); start values from the pybullet trial
+    step_period_ms: 250.0
+    hip_height_mm: 230.0       # sole to hip joints
+    foot_separation_mm: 100.0
+    foot_lift_mm: 12.0
+    torso_offset_x_mm: -6.0    # hip centre = planned CoM + this (x)
+    torso_pitch_deg: 0.0
+    lipm_height_mm: 265.0      # LIPM zc (Tc = sqrt(zc/g) = 0.164 s)
+    sway_gain: 1.3
+    start_sway_steps: 2
+    stop_sway_steps: 2
+    max_speed_forward_mm_s: 250.0
+    max_speed_backward_mm_s: 150.0
+    max_speed_side_mm_s: 150.0
+    max_speed_turn_deg_s: 60.0 # 90 deg/s fell in pybullet (when stopping); 60 walks (tilt 4 deg)
+    accel_x_mm_s_per_step: 25.0
+    decel_x_mm_s_per_step: 50.0
+    accel_y_mm_s_per_step: 20.0
+    decel_y_mm_s_per_step: 40.0    # faster stops: worst-case stop from full speed < 2 s (shutdown budget 3 s)
+    accel_theta_deg_s_per_step: 11.5
+    decel_theta_deg_s_per_step: 23.0
+    ankle_roll_gyro_gain: 0.1  # rad per rad/s, support ankle
+    ankle_pitch_gyro_gain: 0.0 # pitch feedback hurt in the trial
+    gyro_lowpass_alpha: 0.3
+    fsr_support_switch: false
+    fsr_switch_min_phase: 0.75
+    fsr_switch_max_phase: 1.5
+    fsr_switch_weight_fraction: 0.6
+    fsr_min_total_n: 5.0
+    hyp_blend_ratio: 0.5
+    joint_speed_margin: 0.95
+    stand_transition_speed_rad_s: 1.0
+    max_frame_dt_ms: 50.0
+    leg_stiffness: 1.0
+    arm_stiffness: 0.6
+    head_stiffness: 0.6
+
+behaviour:                   # the dribbling behaviour (behaviour/settings.py)
+  controller: flc            # alignment controller: linear (Eq. 1) | flc (TSK, Tables 1-2)
+  flc_parameters: tuned.yaml # in behaviour/flc/ (written by `dribble tune-flc`); none = untuned rule-base values
+  target_x_mm: 3000.0        # centre of the opponent goal, field frame (6 x 4 m field of the paper, §7)
+  target_y_mm: 0.0
+  limits:                    # controller output saturation (paper-reconstruction.md §2 [MED])
+    vx_min_mm_s: 0.0         # V_offset (RECON)
+    vx_max_mm_s: 100.0
+    vy_max_mm_s: 40.0
+    vtheta_max_deg_s: 40.0
+  linear:                    # Eq. (1) fixed gains: the authors' AAAI-era FLC_dribbling.m (§2 [MED])
+    k_rho_per_s: 3.6
+    k_phi_y_mm_s_per_deg: 10.0
+    k_gamma_per_s: 1.0
+    k_phi_theta_per_s: 0.4
+  foot_selector:             # Eqs. (3)-(5)
+    shift_mm: 50.0           # S_amp (RECON ~ 50 mm: NAO hip y-offset / sole origin to outer edge)
+    use_foot_geometry: false # true: S_amp from motion.nao_model SOLE + HIP_OFFSET_Y (55.6 mm); the FLC was tuned with 50
+    hysteresis_deg: 12.0     # h (RECON 10-15 deg)
+    switch_distance_mm: 400.0 # rho_fs (RECON 300-500 mm)
+    initial_foot: left
+  ball_filter:
+    process_accel_std_mm_s2: 500.0
+    odometry_std_fraction: 0.1
+    rolling_friction_mm_s2: 150.0
+    initial_velocity_std_mm_s: 500.0
+    max_age_s: 3.0
+    max_velocity_mm_s: 3000.0
+  pose_filter:
+    odometry_std_fraction: 0.1
+    odometry_theta_std_per_rad: 0.1
+    min_std_xy_mm: 1.0
+    min_std_theta_deg: 0.1
+  head:
+    camera_height_mm: 480.0  # RECON: walking hip height ~235 + hip-to-neck 211.5 + head ~35
+    camera_tilt_deg: 39.7    # lower camera (BH V6)
+    ball_radius_mm: 50.0
+    max_speed_deg_s: 180.0
+    lost_after_s: 1.0
+    sweep_amplitude_deg: 90.0
+    sweep_period_s: 4.0
+    sweep_pitch_deg: 15.0
+
+dribbling:                   # the dribbling engine (behaviour/dribbling_settings.py)
+  mode: full                 # full: FLC alignment + RL pushing | push_only: the 1-D training task (Fig. 1b)
+  policy: m1_r1.npz          # in behaviour/rl/policies/ (trained by `dribble train`)
+  zone:                      # pushing zone: the 1-D assumption holds (paper §3.2); enter < exit (hysteresis)
+    enter_phi_deg: 15.0
+    enter_gamma_deg: 15.0
+    enter_rho_mm: 500.0      # M1's state range is rho 0-500 mm
+    exit_phi_deg: 30.0
+    exit_gamma_deg: 30.0
+    exit_rho_mm: 700.0
+  search:
+    turn_after_s: 2.0
+    turn_speed_deg_s: 30.0
+
+sim_gap:                     # the simulator playing a physical robot (sim_backend/reality_gap.py); off by default
+  enabled: false
+  walk_speed_scale: [1.0, 1.0, 1.0]
+  request_latency_ms: 0.0

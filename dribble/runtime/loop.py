@@ -128,20 +128,13 @@ class Loop:
                      stop: Optional[threading.Event] = None, done: Optional[Callable[[], bool]] = None,
                      settle: bool = True) -> RunResult:
         """`settle=False` skips the final ramp to a stand (an episode whose world is reset right after)."""
-        clock = SimClock()
-        motion, cognition = self._tasks(clock)
         stop = stop or threading.Event()
         limit = _frame_limit(frames, duration_s, self.period_ns)
-        num, den = self.cognition_hz.numerator, self.cognition_hz.denominator
-        wall0 = time.perf_counter()
-        if self.manage_backend:
-            self.hal.open("lockstep")
+        stepper = self.lockstep()
         stopped_by = "frames"
-        k = 0
-        next_cog = 0
         try:
             while True:
-                if limit is not None and k >= limit:
+                if limit is not None and stepper.frames >= limit:
                     stopped_by = "frames" if frames is not None else "duration"
                     break
                 if stop.is_set():
@@ -150,22 +143,15 @@ class Loop:
                 if done is not None and done():
                     stopped_by = "done"
                     break
-                t_ns = k * self.period_ns
-                clock.set(t_ns)
-                # cognition tick i is due at i / f_cog seconds: i * 1e9 * den <= t_ns * num
-                if next_cog * 1_000_000_000 * den <= t_ns * num:
-                    cognition.step()
-                    next_cog += 1
-                    while next_cog * 1_000_000_000 * den <= t_ns * num:  # never run twice in one motion frame
-                        next_cog += 1
-                motion.step()
-                k += 1
-            standing = self._shutdown_lockstep(clock, motion, k) if settle else bool(self.engine.is_standing)
-        finally:
-            if self.manage_backend:
-                self.hal.close()
-        return self._result("lockstep", stopped_by, motion, cognition, clock.now_ns() * 1e-9,
-                            time.perf_counter() - wall0, standing)
+                stepper.step()
+        except BaseException:
+            stepper.abort()
+            raise
+        return stepper.finish(stopped_by, settle)
+
+    def lockstep(self) -> "LockstepStepper":
+        """Start a lockstep run driven frame by frame by the caller (e.g. a gymnasium environment)."""
+        return LockstepStepper(self)
 
     def _shutdown_lockstep(self, clock: SimClock, motion: MotionTask, k: int) -> bool:
         motion.shutting_down = True
@@ -259,6 +245,55 @@ class Loop:
             cognition_timing=self.cognition_timer.stats(), safe_stand_frames=motion.safe_frames,
             final_standing=standing, clamped_joints=self.hal.limiter.counts(), bad_frames=self.hal.bad_frames,
             safety_events=list(self.events.events))
+
+
+class LockstepStepper:
+    """One lockstep run, advanced one motion frame per `step()`; `finish()` ends it (and closes the backend
+    when the loop manages it)."""
+
+    def __init__(self, loop: Loop):
+        self.loop = loop
+        self.clock = SimClock()
+        self.motion, self.cognition = loop._tasks(self.clock)
+        self._num, self._den = loop.cognition_hz.numerator, loop.cognition_hz.denominator
+        self.wall0 = time.perf_counter()
+        self.frames = 0
+        self._next_cog = 0
+        if loop.manage_backend:
+            loop.hal.open("lockstep")
+        self._open = True
+
+    @property
+    def t_ns(self) -> int:
+        return self.frames * self.loop.period_ns
+
+    def step(self) -> None:
+        t_ns = self.frames * self.loop.period_ns
+        self.clock.set(t_ns)
+        # cognition tick i is due at i / f_cog seconds: i * 1e9 * den <= t_ns * num
+        num, den = self._num, self._den
+        if self._next_cog * 1_000_000_000 * den <= t_ns * num:
+            self.cognition.step()
+            self._next_cog += 1
+            while self._next_cog * 1_000_000_000 * den <= t_ns * num:  # never run twice in one motion frame
+                self._next_cog += 1
+        self.motion.step()
+        self.frames += 1
+
+    def finish(self, stopped_by: str = "done", settle: bool = True) -> RunResult:
+        loop = self.loop
+        try:
+            standing = loop._shutdown_lockstep(self.clock, self.motion, self.frames) if settle \
+                else bool(loop.engine.is_standing)
+        finally:
+            self.abort()
+        return loop._result("lockstep", stopped_by, self.motion, self.cognition, self.clock.now_ns() * 1e-9,
+                            time.perf_counter() - self.wall0, standing)
+
+    def abort(self) -> None:
+        if self._open and self.loop.manage_backend:
+            self.loop.hal.close()
+        self._open = False
 
 
 def _frame_limit(frames: Optional[int], duration_s: Optional[float], period_ns: int) -> Optional[int]:

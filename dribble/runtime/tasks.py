@@ -6,6 +6,8 @@ MotionTask (one call = one motion frame, paced by the backend):
 
 CognitionTask (one call = one cognition frame, camera rate):
     latest SensorFrame/Odometry + new percepts → cognition.update → publish MotionRequest (and behaviour state).
+    Observers first get a "/cognition/input" marker (which SensorFrame/Odometry, how many percepts) and the new
+    percepts, then the outputs: enough for `dribble replay` to rebuild every frame's inputs from a log.
 """
 
 from __future__ import annotations
@@ -18,8 +20,8 @@ from typing import Callable, Optional, Protocol, Sequence
 
 from dribble.errors import BackendError
 from dribble.jsonrepr import Representation
-from dribble.representations import (BallModel, BehaviourState, LoopTiming, MotionRequest, Odometry, SafetyEvent,
-                                     SensorFrame)
+from dribble.representations import (BallModel, BehaviourState, CognitionInput, LoopTiming, MotionRequest, Odometry,
+                                     SafetyEvent, SensorFrame)
 from dribble.runtime.buffers import LatestValue
 from dribble.runtime.clock import Clock
 from dribble.runtime.timing import FrameTimer
@@ -191,6 +193,7 @@ class CognitionTask:
         self.timer = timer
         self.observers = tuple(observers)
         self.frames = 0
+        self.calls = 0
         self.skipped = 0
         self.last_output: Optional[CognitionOutput] = None
         self._last_wall_ns: Optional[int] = None
@@ -201,6 +204,14 @@ class CognitionTask:
         frame = self.channels.sensor.get().value
         odometry = self.channels.odometry.get().value
         new = tuple(self.percepts.poll(now)) if self.percepts is not None else ()
+        if self.observers:  # the inputs of this frame, before the outputs (what a log replay feeds back in)
+            marker = CognitionInput(t_ns=now, frame=self.calls, sensor_t_ns=None if frame is None else frame.t_ns,
+                                    odometry_t_ns=None if odometry is None else odometry.t_ns, percepts=len(new))
+            for obs in self.observers:
+                obs("/cognition/input", marker)
+                for p in new:
+                    obs("/ball_percept" if type(p).__name__ == "BallPercept" else "/robot_pose", p)
+        self.calls += 1
         out = self.cognition.update(now, frame, odometry, new)
         if out is None:  # cognition produced nothing this frame (e.g. overran): motion's watchdog will notice
             self.skipped += 1
@@ -213,8 +224,6 @@ class CognitionTask:
         self._last_wall_ns = wall
         self.timer.record(wall - t0, period)
         for obs in self.observers:
-            for p in new:
-                obs("/ball_percept" if type(p).__name__ == "BallPercept" else "/robot_pose", p)
             obs("/motion_request", out.motion_request)
             if out.ball_model is not None:
                 obs("/ball_model", out.ball_model)

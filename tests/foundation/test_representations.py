@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from dribble.errors import RepresentationError
 from dribble.representations import (ALL_REPRESENTATIONS, BallModel, BallPercept, BehaviourMode, BehaviourState,
                                      Foot, GroundTruth, JointRequest, LoopTiming, MotionMode, MotionRequest,
-                                     Odometry, RobotPose, SafetyEvent, SensorFrame)
+                                     Odometry, RobotPose, SafetyEvent, SensorFrame, EpisodeSummary, CognitionInput)
 
 finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
 t_ns = st.integers(min_value=0, max_value=2**62)
@@ -50,6 +50,9 @@ def examples():
         LoopTiming(t_ns=11, frame=3, compute_us=12.5, period_us=10000.0, deadline_miss=False),
         GroundTruth(t_ns=12, robot_x=1.0, robot_y=2.0, robot_theta=0.3, ball_x=4.0, ball_y=5.0, ball_vx=0.0,
                     ball_vy=0.0, torso_tilt=0.01),
+        EpisodeSummary(t_ns=13, episode=0, scene="paper_6x4", outcome="success", success=True, time_s=31.5,
+                       faults_pct=12.5, final_psi=150.0),
+        CognitionInput(t_ns=14, frame=2, sensor_t_ns=None, odometry_t_ns=13, percepts=1),
     ]
 
 

@@ -1,0 +1,53 @@
+"""The alignment behaviour (paper §2.2): foot selector + virtual ball (Eqs. 3–5), then the controller (Eq. 1 or
+the TSK-FLC of Tables 1, 2) on the virtual ball's geometry. Robot frame; time passed in."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from behaviour.controllers import AlignmentController, LinearController, WalkCommand
+from behaviour.flc_params import load_tuned_controller, resolve_params_path
+from behaviour.foot_selector import FootSelector
+from behaviour.geometry import DribbleGeometry, dribble_geometry, field_to_robot
+from behaviour.settings import BehaviourSettings
+from dribble.representations import BallModel, Foot, RobotPose
+
+
+@dataclass(frozen=True, slots=True)
+class AlignmentOutput:
+    command: WalkCommand
+    ball: DribbleGeometry       # geometry of the real ball
+    virtual: DribbleGeometry    # geometry of the virtual ball (what the controller used)
+    foot: Foot
+    virtual_ball: tuple[float, float]
+
+
+def make_controller(settings: BehaviourSettings, kind: str | None = None) -> AlignmentController:
+    """The configured controller: 'linear' (Eq. 1) or 'flc' (with `flc_parameters`)."""
+    kind = kind or settings.controller
+    if kind == "linear":
+        return LinearController(settings.linear, settings.limits)
+    return load_tuned_controller(settings.limits, resolve_params_path(settings.flc_parameters))
+
+
+class AlignmentBehaviour:
+    def __init__(self, settings: BehaviourSettings, controller: AlignmentController | None = None):
+        self.settings = settings
+        self.controller = controller or make_controller(settings)
+        self.selector = FootSelector(settings.foot_selector)
+
+    def reset(self) -> None:
+        self.selector.reset()
+
+    def step_robot_frame(self, bx: float, by: float, tx: float, ty: float) -> AlignmentOutput:
+        """One decision from the ball and the target, both in the robot frame (mm)."""
+        g = dribble_geometry(bx, by, tx, ty)
+        choice = self.selector.update(bx, by, tx, ty, g.phi, g.rho)
+        vx, vy = choice.virtual_ball
+        gv = dribble_geometry(vx, vy, tx, ty)
+        return AlignmentOutput(self.controller.command(gv), g, gv, choice.foot, choice.virtual_ball)
+
+    def step(self, ball: BallModel, pose: RobotPose) -> AlignmentOutput:
+        """One decision from the world model (target = the configured goal centre, field frame)."""
+        tx, ty = field_to_robot(self.settings.target_x_mm, self.settings.target_y_mm, pose.x, pose.y, pose.theta)
+        return self.step_robot_frame(ball.x, ball.y, tx, ty)

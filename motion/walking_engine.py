@@ -1,0 +1,378 @@
+"""The omnidirectional walking engine: MotionRequest (vx, vy, vtheta) -> one JointRequest per motion frame.
+
+Usage (the loop, the simulator, a test):
+
+    from motion import create_engine            # settings.motion.engine == "walk" gives this engine
+    engine = create_engine(settings)            # or WalkingEngine(settings.motion.walking)
+    engine.reset(t_ns, first_sensor_frame)      # starts from the measured posture, moves to the stand pose
+    out = engine.update(t_ns, sensor_frame, motion_request)   # once per motion frame, t_ns increasing
+    out.joint_request  # 25 angles (LoLA order), all within limits and below the joint speed limits
+    out.odometry       # planned robot pose since reset (x, y mm; theta rad), between the feet on the ground
+    engine.is_standing, engine.planned_speed, engine.support_is_left, engine.phase
+
+Request semantics: mode "walk" walks at (vx, vy, vtheta), stepping in place at zero speed; mode "stand" (and any
+non-finite request, which is rejected and counted) decelerates, closes the feet, ramps the sway down and stands.
+The engine waits in its stand pose until the transition from the measured posture is done. Parameters are the
+`motion.walking` YAML block (motion/walk_params.py; defaults from the pybullet feasibility trial). Time is passed in;
+the engine is deterministic.
+
+How it walks (each step lasts T = step_period_ms; the support foot alternates):
+- At each step boundary the clipped request is ramped by at most accel/decel per step (motion.step_planner), so a
+  new request takes effect within one step and reaches its value after ceil(change / accel) steps.
+- The swing foot target is placed relative to the support foot (dx = vx T, dtheta = vtheta T, sideways 2 |vy| T on
+  steps towards the side of motion); it moves there on a (1 - cos)/2 profile, lifted by lift * sin(pi phase).
+- The CoM follows the LIPM boundary-value solution around the support ankle (motion.lipm), from where it is to
+  the midpoint between the feet at the end of the step; its lateral deviation from the straight path is scaled by
+  sway_gain (ramped up over start_sway_steps when starting, down over stop_sway_steps when stopping).
+  The hip centre is the CoM shifted by torso_offset_x_mm, at hip_height_mm; the torso faces the mean foot heading,
+  corrected (kinematics.balance_torso_yaw) so that both legs want the same HipYawPitch: feet are placed exactly.
+- Leg angles come from the analytic IK (motion.kinematics); the support ankle roll gets + ankle_roll_gyro_gain *
+  low-passed gyro_x (and pitch likewise, gain 0 by default). The support switch is timed, or (fsr_support_switch)
+  happens when the swing foot carries fsr_switch_weight_fraction of the load after fsr_switch_min_phase.
+- Output: a final per-joint speed limiter (joint_speed_margin x NAO maximum) and the joint limits.
+- Odometry: the robot pose moves linearly from the feet midpoint at the step start to the one at the step end.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+
+import numpy as np
+
+from dribble.representations import JointRequest, MotionMode, MotionRequest, Odometry, SensorFrame
+from motion import nao_model as m
+from motion.engine import MotionOutput
+from motion.kinematics import Pose, balance_torso_yaw, rot_y, rot_z, solve_legs, turn_targets
+from motion.lipm import LipmSegment, fit_lipm_segment, lipm_time_constant
+from motion.pose2 import Pose2, interpolate, midpoint, normalize_angle
+from motion.step_planner import (ZERO_SPEED, SpeedLimits, WalkSpeed, clip_speed, place_footstep, ramp_speed,
+                                 swing_height, swing_progress)
+from motion.walk_params import WalkingSettings
+
+_LO = np.array(m.LIMITS_MIN)
+_HI = np.array(m.LIMITS_MAX)
+_MAX_SPEED = np.array(m.MAX_SPEED)
+_HEAD_YAW = m.JOINT_INDEX["HeadYaw"]
+_HEAD_PITCH = m.JOINT_INDEX["HeadPitch"]
+_ANKLE_ROLL = {True: m.JOINT_INDEX["LAnkleRoll"], False: m.JOINT_INDEX["RAnkleRoll"]}
+_ANKLE_PITCH = {True: m.JOINT_INDEX["LAnklePitch"], False: m.JOINT_INDEX["RAnklePitch"]}
+_LEG_JOINTS = {i for i, n in enumerate(m.JOINT_NAMES) if "Hip" in n or "Knee" in n or "Ankle" in n}
+_HEAD_JOINTS = {_HEAD_YAW, _HEAD_PITCH}
+_BODY_JOINTS = np.array([i for i in range(m.NUM_JOINTS) if i not in _HEAD_JOINTS])
+_SETTLED_RAD = 1e-3
+
+
+class WalkState(str, enum.Enum):
+    TRANSITION = "transition"  # moving from the measured posture to the stand pose
+    STANDING = "standing"
+    WALKING = "walking"
+
+
+class _Step:
+    """One step's plan (internal, mutable only by the engine)."""
+
+    __slots__ = ("swing_is_left", "support", "support_z0", "swing_start", "swing_z0", "swing_target", "speed",
+                 "sway", "com_x", "com_y", "line_y0", "line_y1", "robot_start", "robot_end")
+
+    def __init__(self, swing_is_left: bool, support: Pose2, support_z0: float, swing_start: Pose2, swing_z0: float,
+                 swing_target: Pose2, speed: WalkSpeed, sway: float, com_x: LipmSegment, com_y: LipmSegment,
+                 line_y0: float, line_y1: float, robot_start: Pose2, robot_end: Pose2):
+        self.swing_is_left = swing_is_left
+        self.support = support
+        self.support_z0 = support_z0
+        self.swing_start = swing_start
+        self.swing_z0 = swing_z0
+        self.swing_target = swing_target
+        self.speed = speed
+        self.sway = sway
+        self.com_x = com_x
+        self.com_y = com_y
+        self.line_y0 = line_y0
+        self.line_y1 = line_y1
+        self.robot_start = robot_start
+        self.robot_end = robot_end
+
+
+class WalkingEngine:
+    """Implements motion.engine.MotionEngine."""
+
+    def __init__(self, params: WalkingSettings):
+        problem = params.validate()
+        if problem:
+            raise ValueError(f"walking parameters: {problem}")
+        self.p = params
+        self._T = params.step_period_s
+        self._tc = lipm_time_constant(params.lipm_height_mm)
+        self._limits = SpeedLimits(
+            params.max_speed_forward_mm_s, params.max_speed_backward_mm_s, params.max_speed_side_mm_s,
+            params.max_turn_rad_s,
+            WalkSpeed(params.accel_x_mm_s_per_step, params.accel_y_mm_s_per_step,
+                      math.radians(params.accel_theta_deg_s_per_step)),
+            WalkSpeed(params.decel_x_mm_s_per_step, params.decel_y_mm_s_per_step,
+                      math.radians(params.decel_theta_deg_s_per_step)))
+        self._stiffness = tuple(params.leg_stiffness if i in _LEG_JOINTS else
+                                params.head_stiffness if i in _HEAD_JOINTS else params.arm_stiffness
+                                for i in range(m.NUM_JOINTS))
+        self._max_step_rate = _MAX_SPEED * params.joint_speed_margin
+        self._transition_rate = np.minimum(self._max_step_rate, params.stand_transition_speed_rad_s)
+        self._torso_pitch_rot_t = rot_y(math.radians(params.torso_pitch_deg)).T
+        self.rejected_requests = 0
+        self.unreachable_frames = 0
+        self.speed_limited_frames = 0
+        self.max_rotation_residual_rad = 0.0
+        self._init_state(None, np.array(m.STAND_ANGLES))
+
+    @classmethod
+    def from_settings(cls, settings) -> WalkingEngine:
+        return cls(settings.motion.walking)
+
+    # ----------------------------------------------------------------------------------------------------------
+    # MotionEngine protocol
+
+    def reset(self, t_ns: int, frame: SensorFrame) -> None:
+        measured = np.array(frame.joint_angles, dtype=float)
+        bad = ~np.isfinite(measured)
+        measured[bad] = np.array(m.STAND_ANGLES)[bad]
+        self._init_state(t_ns, np.minimum(np.maximum(measured, _LO), _HI))
+
+    @property
+    def is_standing(self) -> bool:
+        return self._state is WalkState.STANDING
+
+    @property
+    def state(self) -> WalkState:
+        return self._state
+
+    @property
+    def planned_speed(self) -> WalkSpeed:
+        """The speed of the current step (zero when not walking)."""
+        return self._step.speed if self._step is not None else ZERO_SPEED
+
+    @property
+    def support_is_left(self) -> bool | None:
+        return None if self._step is None else not self._step.swing_is_left
+
+    @property
+    def phase(self) -> float:
+        return 0.0 if self._step is None else self._elapsed / self._T
+
+    @property
+    def steps_taken(self) -> int:
+        return self._steps
+
+    @property
+    def feet(self) -> tuple[Pose2, Pose2]:
+        """Planned (left, right) sole poses on the ground plane, odometry frame."""
+        return self._left, self._right
+
+    @property
+    def com(self) -> tuple[float, float]:
+        """Planned centre of mass (x, y) in the odometry frame."""
+        return self._com
+
+    def update(self, t_ns: int, frame: SensorFrame, request: MotionRequest) -> MotionOutput:
+        if self._last_t_ns is None:
+            self.reset(t_ns, frame)
+        dt = min(max((t_ns - self._last_t_ns) * 1e-9, 0.0), self.p.max_frame_dt_ms * 1e-3)  # type: ignore[operator]
+        self._last_t_ns = t_ns
+        finite = request.is_finite()
+        if not finite:
+            self.rejected_requests += 1
+        want_walk = finite and request.mode == MotionMode.WALK
+        target = clip_speed(WalkSpeed(request.vx, request.vy, request.vtheta), self._limits) if want_walk \
+            else ZERO_SPEED
+        self._filter_gyro(frame)
+
+        if self._state is WalkState.TRANSITION:
+            desired = self._stand_angles.copy()
+            rate = self._transition_rate
+        else:
+            if self._state is WalkState.STANDING and want_walk:
+                self._start_walking(target)
+            elif self._state is WalkState.WALKING:
+                self._advance(dt, frame, target, want_walk)
+            desired = self._stand_angles.copy() if self._state is WalkState.STANDING else self._walk_angles()
+            rate = self._max_step_rate
+        if finite:
+            desired[_HEAD_YAW] = request.head_yaw
+            desired[_HEAD_PITCH] = request.head_pitch
+        angles = self._limit(desired, rate, dt)
+        if self._state is WalkState.TRANSITION and self._legs_settled(angles):
+            self._state = WalkState.STANDING
+        self._angles = angles
+        odo = self._robot
+        return MotionOutput(
+            JointRequest(t_ns=t_ns, angles=tuple(angles.tolist()), stiffness=self._stiffness),
+            Odometry(t_ns=t_ns, x=odo.x, y=odo.y, theta=normalize_angle(odo.theta)))
+
+    # ----------------------------------------------------------------------------------------------------------
+    # State
+
+    def _init_state(self, t_ns: int | None, angles: np.ndarray) -> None:
+        half = self.p.foot_separation_mm * 0.5
+        self._left = Pose2(0.0, half, 0.0)
+        self._right = Pose2(0.0, -half, 0.0)
+        self._left_z = self._right_z = 0.0
+        self._robot = Pose2(0.0, 0.0, 0.0)
+        self._com = (0.0, 0.0)
+        self._step: _Step | None = None
+        self._elapsed = 0.0
+        self._steps = 0
+        self._sway = 0.0
+        self._gyro = [0.0, 0.0]
+        self._state = WalkState.TRANSITION
+        self._last_t_ns = t_ns
+        self._angles = angles.copy()
+        self._stand_angles = self._pose_angles(np.array(m.STAND_ANGLES))
+
+    def _legs_settled(self, angles: np.ndarray) -> bool:
+        return bool(np.all(np.abs(angles[_BODY_JOINTS] - self._stand_angles[_BODY_JOINTS]) < _SETTLED_RAD))
+
+    def _filter_gyro(self, frame: SensorFrame) -> None:
+        a = self.p.gyro_lowpass_alpha
+        for k in (0, 1):
+            g = frame.gyroscope[k]
+            if math.isfinite(g):
+                self._gyro[k] += a * (g - self._gyro[k])
+
+    # ----------------------------------------------------------------------------------------------------------
+    # Steps
+
+    def _start_walking(self, target: WalkSpeed) -> None:
+        # Swing first the foot on the side of the requested sideways motion (or turn), else the left one.
+        swing_left = target.vy > 0.0 or (target.vy == 0.0 and target.vtheta >= 0.0)
+        self._state = WalkState.WALKING
+        self._sway = 0.0
+        self._begin_step(swing_left, ZERO_SPEED, target, want_walk=True)
+
+    def _begin_step(self, swing_is_left: bool, previous: WalkSpeed, target: WalkSpeed, want_walk: bool) -> bool:
+        """Plan the next step. Returns False (and stands) when a stop has finished."""
+        speed = ramp_speed(previous, target, self._limits)
+        if not want_walk and speed.is_zero() and previous.is_zero():
+            # Stopping with the feet already together: ramp the sway down, then stand.
+            self._sway -= 1.0 / (self.p.stop_sway_steps + 1)
+            if self._sway <= 1e-9:
+                self._stand_here()
+                return False
+        else:
+            self._sway = min(1.0, self._sway + 1.0 / (self.p.start_sway_steps + 1))
+        support = self._right if swing_is_left else self._left
+        support_z = self._right_z if swing_is_left else self._left_z
+        swing = self._left if swing_is_left else self._right
+        swing_z = self._left_z if swing_is_left else self._right_z
+        target_pose = place_footstep(support, swing_is_left, speed, self._T, self.p.foot_separation_mm)
+        c0 = support.to_frame(*self._com)
+        end_mid = midpoint(support, target_pose)
+        c1 = support.to_frame(end_mid.x, end_mid.y)
+        com_x = fit_lipm_segment(c0[0], c1[0], 0.0, self._T, self._tc)
+        com_y = fit_lipm_segment(c0[1], c1[1], 0.0, self._T, self._tc)
+        self._step = _Step(swing_is_left, support, support_z, swing, swing_z, target_pose, speed, self._sway,
+                           com_x, com_y, c0[1], c1[1], self._robot, end_mid)
+        self._elapsed = 0.0
+        return True
+
+    def _stand_here(self) -> None:
+        self._step = None
+        self._elapsed = 0.0
+        self._state = WalkState.STANDING
+        self._left_z = self._right_z = 0.0
+        self._stand_angles = self._pose_angles(self._angles)
+
+    def _step_over(self, frame: SensorFrame) -> tuple[bool, bool]:
+        """(is the step over, is it a timed end). FSR switching applies only when the feet report load."""
+        phase = self._elapsed / self._T
+        if self.p.fsr_support_switch:
+            total = sum(frame.fsr)
+            if math.isfinite(total) and total >= self.p.fsr_min_total_n:
+                if phase >= self.p.fsr_switch_max_phase:
+                    return True, False
+                swing = sum(frame.fsr[0:4] if self._step.swing_is_left else frame.fsr[4:8])  # type: ignore[union-attr]
+                return phase >= self.p.fsr_switch_min_phase and swing >= self.p.fsr_switch_weight_fraction * total, \
+                    False
+        return phase >= 1.0, True
+
+    def _advance(self, dt: float, frame: SensorFrame, target: WalkSpeed, want_walk: bool) -> None:
+        self._elapsed += dt
+        while self._step is not None:
+            over, timed = self._step_over(frame)
+            if not over:
+                break
+            step = self._step
+            end_t = self._T if timed else self._elapsed
+            self._set_geometry(step, end_t)
+            remainder = self._elapsed - self._T if timed else 0.0
+            self._steps += 1
+            if not self._begin_step(not step.swing_is_left, step.speed, target, want_walk):
+                return
+            self._elapsed = remainder
+        if self._step is not None:
+            self._set_geometry(self._step, self._elapsed)
+
+    def _set_geometry(self, step: _Step, t: float) -> None:
+        """Feet, CoM and robot pose at time t into the step."""
+        s = min(t / self._T, 1.0)
+        tc = min(t, self._T)
+        swing = interpolate(step.swing_start, step.swing_target, swing_progress(s))
+        swing_z = step.swing_z0 * (1.0 - swing_progress(s)) + swing_height(s, self.p.foot_lift_mm)
+        support_z = step.support_z0 * (1.0 - swing_progress(s))
+        if step.swing_is_left:
+            self._left, self._left_z, self._right, self._right_z = swing, swing_z, step.support, support_z
+        else:
+            self._right, self._right_z, self._left, self._left_z = swing, swing_z, step.support, support_z
+        cx = step.com_x.position(tc)
+        line_y = step.line_y0 + (step.line_y1 - step.line_y0) * s
+        cy = line_y + step.sway * self.p.sway_gain * (step.com_y.position(tc) - line_y)
+        self._com = step.support.from_frame(cx, cy)
+        self._robot = interpolate(step.robot_start, step.robot_end, s)
+
+    # ----------------------------------------------------------------------------------------------------------
+    # Joint angles
+
+    def _leg_targets(self) -> tuple[Pose, Pose]:
+        """Both sole poses in the torso frame from the current feet and CoM."""
+        yaw = (self._left.theta + self._right.theta) * 0.5
+        c, s = math.cos(yaw), math.sin(yaw)
+        off = self.p.torso_offset_x_mm
+        hip = Pose2(self._com[0] + c * off, self._com[1] + s * off, yaw)
+        r_t = self._torso_pitch_rot_t
+        torso_point = np.array((0.0, 0.0, m.HIP_OFFSET_Z))  # above the hip centre, in the (pitched) torso frame
+        out = []
+        for foot, z in ((self._left, self._left_z), (self._right, self._right_z)):
+            rel = hip.relative(foot)
+            p = r_t @ np.array((rel.x, rel.y, z - self.p.hip_height_mm)) - torso_point
+            out.append(Pose(r_t @ rot_z(rel.theta), p))
+        return out[0], out[1]
+
+    def _pose_angles(self, base: np.ndarray) -> np.ndarray:
+        """Leg angles for the current geometry, arms at the stand posture, head from `base`."""
+        left, right = self._leg_targets()
+        yaw = balance_torso_yaw(left, right)
+        if yaw != 0.0:
+            left, right = turn_targets(left, right, yaw)
+        sol = solve_legs(left, right, self.p.hyp_blend_ratio)
+        if not sol.reachable:
+            self.unreachable_frames += 1
+        self.max_rotation_residual_rad = max(self.max_rotation_residual_rad, sol.left.rotation_error_rad,
+                                             sol.right.rotation_error_rad)
+        angles = np.array(m.STAND_ANGLES)
+        angles[_HEAD_YAW], angles[_HEAD_PITCH] = base[_HEAD_YAW], base[_HEAD_PITCH]
+        sol.write_into(angles)
+        return angles
+
+    def _walk_angles(self) -> np.ndarray:
+        angles = self._pose_angles(self._angles)
+        support_left = not self._step.swing_is_left  # type: ignore[union-attr]
+        angles[_ANKLE_ROLL[support_left]] += self.p.ankle_roll_gyro_gain * self._gyro[0]
+        angles[_ANKLE_PITCH[support_left]] += self.p.ankle_pitch_gyro_gain * self._gyro[1]
+        return angles
+
+    def _limit(self, desired: np.ndarray, rate: np.ndarray, dt: float) -> np.ndarray:
+        """Move from the last output towards `desired` at no more than `rate` (rad/s), within the joint limits."""
+        desired = np.minimum(np.maximum(desired, _LO), _HI)
+        step = rate * dt
+        delta = desired - self._angles
+        limited = np.minimum(np.maximum(delta, -step), step)
+        if self._state is not WalkState.TRANSITION and np.any(limited != delta):
+            self.speed_limited_frames += 1
+        return np.minimum(np.maximum(self._angles + limited, _LO), _HI)

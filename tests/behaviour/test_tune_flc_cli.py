@@ -1,0 +1,48 @@
+import json
+import math
+
+from behaviour.alignment import AlignmentBehaviour
+from behaviour.controllers import LinearController, load_fuzzy_controller
+from behaviour.episodes import run_episode
+from behaviour.flc_params import TunedParameters
+from behaviour.kinematic_sim import KinematicScene, KinematicSim, load_kinematic_params
+from behaviour.tuning import load_tuning_setup
+from dribble.cli import main
+from dribble.configloader import load_file
+from dribble.settings import load_settings
+
+
+def test_tune_flc_cli_writes_parameters_report_and_one_json_object(tmp_path, capsys):
+    out = tmp_path / "tuned.yaml"
+    rc = main(["tune-flc", "--scenes", "2", "--generations", "1", "--seed", "0", "--popsize", "1",
+               "--heldout", "1", "--workers", "1", "--out", str(out), "--json"])
+    assert rc == 0
+    captured = capsys.readouterr()
+    doc = json.loads(captured.out)                       # exactly one JSON object on stdout
+    assert "generation 1/1" in captured.err              # progress on stderr
+    tuned = load_file(TunedParameters, out)
+    assert tuned.provenance.seed == 0 and tuned.provenance.generations == 1
+    assert set(tuned.parameters) == {"vx_gain", "vy_gain", "vtheta_gains"}
+    report = (tmp_path / "tuned.md").read_text()
+    assert "linear" in report and "untuned FLC" in report and "tuned FLC" in report and "scene 3" in report
+    assert (tmp_path / "tuned_paths.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert set(doc["heldout"]["kinematic model"]) == {"linear", "untuned FLC", "tuned FLC"}
+    assert (tmp_path / "tuned.ckpt.npz").exists()
+
+
+def test_bad_arguments_are_one_clear_error(tmp_path, capsys):
+    rc = main(["tune-flc", "--scenes", "0", "--generations", "1", "--seed", "0", "--out", str(tmp_path / "x.yaml")])
+    assert rc == 2
+    assert "--scenes must be at least 1" in capsys.readouterr().err
+
+
+def test_both_controllers_align_from_behind_the_ball_on_the_kinematic_model():
+    beh = load_settings().settings.behaviour
+    crit = load_tuning_setup().aligned
+    sim = KinematicSim(load_kinematic_params())
+    scene = KinematicScene(-1200.0, -300.0, 0.2, 0.0, 0.0)
+    for ctl in (LinearController(beh.linear, beh.limits), load_fuzzy_controller(beh.limits)):
+        r = run_episode(sim, AlignmentBehaviour(beh, ctl), scene, 1, (3000.0, 0.0), crit, record=True)
+        assert r.reached and r.time_s < 30.0
+        assert abs(r.final_phi) < math.radians(15.0) and r.final_rho_mm < 250.0
+        assert len(r.path) == round(r.time_s / 0.2) + 1

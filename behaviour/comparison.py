@@ -4,8 +4,9 @@ paths of all controllers on one plot per scene.
 
 Simulators are pluggable: a `SimulatorEntry` names a factory of objects with the `episodes.Simulator` interface
 (`reset(scene, seed)`, `step(vx, vy, vtheta)` returning a state with robot_x/robot_y/robot_theta/ball_x/ball_y/
-t_s/contact, `ball_in_robot_frame()`). Only the kinematic model is registered here; the pybullet stack plugs in
-through the same entry once the full dribbling engine exists. matplotlib is imported lazily.
+t_s/contact and optionally `fell`, `ball_in_robot_frame()`; a `close()` is called after the comparison). The
+kinematic model and the pybullet stack (`dribble.flc_pybullet`, registered by `dribble tune-flc`, so behaviour
+never imports the simulator) plug in the same way. matplotlib is imported lazily.
 """
 
 from __future__ import annotations
@@ -71,9 +72,14 @@ def compare(controllers: dict[str, AlignmentController], behaviour: BehaviourSet
     target = (behaviour.target_x_mm, behaviour.target_y_mm)
     s = sim.factory()
     results = {}
-    for name, ctl in controllers.items():
-        results[name] = evaluate(lambda c=ctl: AlignmentBehaviour(behaviour, c), s, [sc for _, sc in scenes],
-                                 seed, target, criteria, record=True)
+    try:
+        for name, ctl in controllers.items():
+            results[name] = evaluate(lambda c=ctl: AlignmentBehaviour(behaviour, c), s, [sc for _, sc in scenes],
+                                     seed, target, criteria, record=True)
+    finally:
+        close = getattr(s, "close", None)
+        if callable(close):
+            close()
     return ComparisonResult(sim.name, tuple(n for n, _ in scenes), results)
 
 
@@ -81,16 +87,24 @@ def _mean(xs: Sequence[float]) -> float:
     return sum(xs) / len(xs) if xs else float("nan")
 
 
+def ball_travel_mm(r: EpisodeResult) -> float:
+    """Distance the ball rolled during a recorded episode (sum over the steps)."""
+    b = r.ball_path
+    return sum(math.hypot(q[0] - p[0], q[1] - p[1]) for p, q in zip(b, b[1:]))
+
+
 def summary(cmp: ComparisonResult) -> dict[str, dict[str, float]]:
     out = {}
     for name, rs in cmp.results.items():
         out[name] = {
-            "reached": sum(r.reached for r in rs), "scenes": len(rs),
+            "reached": sum(r.reached for r in rs), "scenes": len(rs), "falls": sum(r.fell for r in rs),
             "mean_time_s": _mean([r.time_s for r in rs]),
             "mean_abs_phi_deg": _mean([abs(math.degrees(r.final_phi)) for r in rs]),
             "mean_abs_gamma_deg": _mean([abs(math.degrees(r.final_gamma)) for r in rs]),
             "mean_path_mm": _mean([r.path_length_mm for r in rs]),
             "fitness_s_per_m": _mean([r.time_s / (r.rho0_mm / 1000.0) for r in rs]),
+            "mean_contacts": _mean([r.contacts for r in rs]),
+            "mean_ball_travel_mm": _mean([ball_travel_mm(r) for r in rs]),
         }
     return out
 
@@ -98,24 +112,29 @@ def summary(cmp: ComparisonResult) -> dict[str, dict[str, float]]:
 def markdown(cmp: ComparisonResult, criteria: AlignedCriteria, png_name: str | None) -> str:
     lines = [f"### Simulator: {cmp.simulator}", "",
              f"An episode ends aligned at the ball (ρ < {criteria.rho_mm:g} mm, |φ_V| < {criteria.phi_deg:g}°, "
-             f"|γ_V| < {criteria.gamma_deg:g}°) or at {criteria.max_time_s:g} s (not reached: time = "
-             f"{criteria.max_time_s:g} s). φ_V, γ_V: of the virtual ball.", "",
+             f"|γ_V| < {criteria.gamma_deg:g}°), at {criteria.max_time_s:g} s or when the ball leaves the field "
+             f"(|x| > {criteria.field_half_length_mm:g} mm or |y| > {criteria.field_half_width_mm:g} mm) "
+             f"(not reached: time = {criteria.max_time_s:g} s). Final φ_V, γ_V: of the virtual ball. Means: "
+             f"contact steps (control steps with a robot–ball contact) and ball travel (how far the ball rolled) "
+             f"per episode.", "",
              "| scene | controller | reached | time to alignment (s) | final abs φ (°) | final abs γ (°) | "
              "path length (mm) | t/ρ₀ (s/m) |",
              "|---|---|---|---|---|---|---|---|"]
     for i, scene in enumerate(cmp.scene_names):
         for name, rs in cmp.results.items():
             r = rs[i]
-            lines.append(f"| {scene} | {name} | {'yes' if r.reached else 'no'} | {r.time_s:.1f} | "
+            done = "yes" if r.reached else ("no (fell)" if r.fell else "no")
+            lines.append(f"| {scene} | {name} | {done} | {r.time_s:.1f} | "
                          f"{abs(math.degrees(r.final_phi)):.1f} | {abs(math.degrees(r.final_gamma)):.1f} | "
                          f"{r.path_length_mm:.0f} | {r.time_s / (r.rho0_mm / 1000.0):.2f} |")
     lines += ["", "Mean over the held-out scenes:", "",
               "| controller | reached | mean time (s) | mean final abs φ (°) | mean final abs γ (°) | "
-              "mean path (mm) | F of Eq. (2) (s/m) |", "|---|---|---|---|---|---|---|"]
+              "mean path (mm) | F of Eq. (2) (s/m) | contact steps | ball travel (mm) |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for name, m in summary(cmp).items():
         lines.append(f"| {name} | {m['reached']}/{m['scenes']} | {m['mean_time_s']:.1f} | "
                      f"{m['mean_abs_phi_deg']:.1f} | {m['mean_abs_gamma_deg']:.1f} | {m['mean_path_mm']:.0f} | "
-                     f"{m['fitness_s_per_m']:.2f} |")
+                     f"{m['fitness_s_per_m']:.2f} | {m['mean_contacts']:.1f} | {m['mean_ball_travel_mm']:.0f} |")
     if png_name:
         lines += ["", f"![paths]({png_name})"]
     return "\n".join(lines) + "\n"
@@ -139,7 +158,7 @@ def plot_paths(cmp: ComparisonResult, target: tuple[float, float], path: Path) -
             xs = [p[0] / 1000 for p in r.path]
             ys = [p[1] / 1000 for p in r.path]
             ax.plot(xs, ys, color=colours[j % 4], lw=1.4, label=f"{name} ({r.time_s:.1f} s"
-                    f"{'' if r.reached else ', not reached'})")
+                    f"{'' if r.reached else (', fell' if r.fell else ', not reached')})")
             ax.plot(xs[-1:], ys[-1:], "o", color=colours[j % 4], ms=3)
             bx = [p[0] / 1000 for p in r.ball_path]
             by = [p[1] / 1000 for p in r.ball_path]

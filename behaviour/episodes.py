@@ -4,7 +4,8 @@ Eq. (2). Offline tooling (used by tuning and the comparison), numpy only.
 An episode ends when the robot has reached the ball aligned with the target — ρ < ρ_th for the real ball and
 |φ| < φ_th, |γ| < γ_th for the virtual ball V (the point the controllers align; with the foot shift S the real
 ball is off the robot–target line by design) — thresholds [250 mm, 15°, 15°] of the authors' later work
-(paper-reconstruction.md §9a [MED]) — or at `max_time_s` (not reached: its time counts as `max_time_s`).
+(paper-reconstruction.md §9a [MED]) — or at `max_time_s`, or when the ball leaves the field, or when the robot
+falls (a simulator whose state has `fell` true, e.g. pybullet) (not reached: its time counts as `max_time_s`).
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ class AlignedCriteria:
     phi_deg: float = param(gt=0.0, hi=180.0, unit="deg")
     gamma_deg: float = param(gt=0.0, hi=180.0, unit="deg")
     max_time_s: float = param(gt=0.0, hi=3600.0, unit="s")
+    field_half_length_mm: float = param(gt=0.0, unit="mm", doc="ball beyond |x| of this: episode failed")
+    field_half_width_mm: float = param(gt=0.0, unit="mm", doc="ball beyond |y| of this: episode failed")
 
 
 @dataclass(frozen=True)
@@ -54,6 +57,7 @@ class EpisodeResult:
     contacts: int
     path: tuple[tuple[float, float], ...]   # robot (x, y), field frame, one per step (empty unless recorded)
     ball_path: tuple[tuple[float, float], ...]
+    fell: bool = False                      # the robot fell (the episode then counts as not reached)
 
 
 def random_scenes(n: int, seed: int, ranges: SceneRanges,
@@ -77,7 +81,8 @@ def random_scenes(n: int, seed: int, ranges: SceneRanges,
 class Simulator(Protocol):
     """What the episode runner needs of a simulator (the kinematic model; a pybullet stack can be plugged in).
     `reset` and `step` return a state with t_s, robot_x, robot_y, robot_theta, ball_x, ball_y, contact
-    (field frame, as `kinematic_sim.KinematicState`)."""
+    (field frame, as `kinematic_sim.KinematicState`), optionally `fell` (the robot fell: the episode ends, not
+    reached)."""
 
     def reset(self, scene: KinematicScene, seed: int): ...
     def step(self, vx: float, vy: float, vtheta: float): ...
@@ -94,7 +99,7 @@ def run_episode(sim: Simulator, behaviour: AlignmentBehaviour, scene: KinematicS
     path, ball_path = [], []
     length, contacts = 0.0, 0
     px, py = st.robot_x, st.robot_y
-    reached = False
+    reached = fell = False
     out = None
     while True:
         bx, by = sim.ball_in_robot_frame(noisy=True)
@@ -107,15 +112,23 @@ def run_episode(sim: Simulator, behaviour: AlignmentBehaviour, scene: KinematicS
         if out.ball.rho < rho_th and abs(g.phi) < phi_th and abs(g.gamma) < gam_th:
             reached = True
             break
-        if st.t_s >= criteria.max_time_s:
+        if st.t_s >= criteria.max_time_s or abs(st.ball_x) > criteria.field_half_length_mm \
+                or abs(st.ball_y) > criteria.field_half_width_mm:
             break
         c = out.command
         st = sim.step(c.vx, c.vy, c.vtheta)
         contacts += st.contact
         length += math.hypot(st.robot_x - px, st.robot_y - py)
         px, py = st.robot_x, st.robot_y
+        if getattr(st, "fell", False):
+            fell = True
+            if record:
+                path.append((st.robot_x, st.robot_y))
+                ball_path.append((st.ball_x, st.ball_y))
+            break
     t = st.t_s if reached else max(st.t_s, criteria.max_time_s)
-    return EpisodeResult(reached, t, rho0, out.ball.rho, g.phi, g.gamma, length, contacts, tuple(path), tuple(ball_path))
+    return EpisodeResult(reached, t, rho0, out.ball.rho, g.phi, g.gamma, length, contacts, tuple(path),
+                         tuple(ball_path), fell)
 
 
 def scene_fitness(results: Sequence[EpisodeResult]) -> float:

@@ -8,7 +8,7 @@ A rule base file (loaded strictly with `dribble.configloader.load_file`, schema 
   structure;
 - `sets`: per input, the fuzzy sets (membership functions) by label;
 - `outputs`: per output, its consequent levels (zero-order TSK: constants) and its saturation range;
-- `rules`: `if` {input: set label} (product t-norm over the antecedents) `then` {output: level}.
+- `rules`: `when` {input: set label} (product t-norm over the antecedents) `then` {output: level}.
 
 Inference: firing strength w_r = Π μ(x_i); each output y = Σ w_r c_r / Σ w_r (weighted-average
 defuzzification), then clipped to the output's [min, max]. When no rule fires (Σ w_r = 0) the output is

@@ -181,7 +181,8 @@ def tune(fitness: Fitness, generations: int, seed: int, setup: DESettings, worke
     remaining = generations - done
     if remaining <= 0:
         ck = load_checkpoint(checkpoint)  # type: ignore[arg-type]
-        return TuningResult(ck["best_x"], float(min(ck["energies"])), initial_fitness, history, done, 0, layout)
+        return TuningResult(ck["best_x"], float(min(ck["energies"])), initial_fitness, history, done,
+                            int(ck["header"].get("evaluations", 0)), layout)
     state = {"gen": done, "nfev": 0}
     nfev_before = int(header.get("evaluations_before", 0))
 

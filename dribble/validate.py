@@ -35,6 +35,11 @@ class ValidateSpec:
     location: str = "Default"
     scenario: str = "Default"
     config: tuple[str, ...] = ()
+    scenes_file: str | None = None
+
+    def scene_file(self):
+        from behaviour.scenes import SCENES_FILE, load_scenes
+        return load_scenes(Path(self.scenes_file) if self.scenes_file else SCENES_FILE)
 
     def load(self):
         from dribble.settings import load_settings
@@ -47,12 +52,11 @@ def run_path(out: Path, scene: str, seed: int) -> Path:
 
 def _worker_run(args) -> dict:
     spec, scene, seed = args
-    from behaviour.scenes import load_scenes
     from dribble.scene_run import SceneRunner, result_dict
     from dribble.sim_session import simulation_settings
     if "runner" not in _WORKER:
         settings = simulation_settings(spec.load().settings)
-        _WORKER["runner"] = SceneRunner(settings, load_scenes())
+        _WORKER["runner"] = SceneRunner(settings, spec.scene_file())
     r = _WORKER["runner"].run(scene, seed)
     data = {**result_dict(r), "robot_path": r.robot_path, "ball_path": r.ball_path}
     path = run_path(Path(spec.out), r.scene, seed)
@@ -64,16 +68,14 @@ def _worker_run(args) -> dict:
 
 def _t_walk(args) -> tuple[str, float]:
     spec, scene = args
-    from behaviour.scenes import load_scenes
     from dribble.scene_run import measure_t_walk
-    return scene, measure_t_walk(spec.load().settings, load_scenes(), scene, seed=spec.seed)
+    return scene, measure_t_walk(spec.load().settings, spec.scene_file(), scene, seed=spec.seed)
 
 
 def validate(spec: ValidateSpec, workers: int, progress: bool = True) -> dict:
     import multiprocessing as mp
 
-    from behaviour.scenes import load_scenes
-    scenes_file = load_scenes()
+    scenes_file = spec.scene_file()
     names = [scenes_file.scene_name(s) for s in spec.scenes]
     for s in spec.scenes:
         scenes_file.scene(s)  # unknown scene: clear error now
@@ -140,7 +142,6 @@ def summarise(spec: ValidateSpec, names: list[str], t_walk: dict) -> dict:
 
 
 def write_outputs(spec: ValidateSpec, table: dict, profile: str, command: str) -> None:
-    from behaviour.scenes import load_scenes
     from dribble.scene_run import SceneResult, plot_runs
     out = Path(spec.out)
     with open(out / "validation.csv", "w", newline="") as f:
@@ -160,7 +161,7 @@ def write_outputs(spec: ValidateSpec, table: dict, profile: str, command: str) -
     lines += ["", "t_f and % time increased over successful runs; faults = time with rho > 500 mm (ground truth) "
               "over all runs. t_walk: the same path without the ball at maximum speed in the same simulator and "
               "profile.", ""]
-    scenes = load_scenes()
+    scenes = spec.scene_file()
     seeds = [spec.seed * 1000 + i for i in range(spec.runs)]
     for name in table:
         rs = load_results(out, name, seeds)

@@ -25,6 +25,10 @@ The result is clamped to the joint limits and checked by forward kinematics; `re
 by how much) when the leg was too long or too short, a joint (the shared HipYawPitch included) had to be clamped, or
 the sole pose misses by more than the tolerance (0.1 mm, 0.1 deg). `balance_torso_yaw` finds the torso heading for
 which both legs want the same HipYawPitch, so that asymmetric (turning) foot poses are reached exactly.
+
+This module is the numpy-facing API (Pose with 3x3 arrays). The computations themselves live in motion.leg_ik on
+plain float tuples (numpy's per-call overhead dominates 3x3 arithmetic); the walking engine calls that module
+directly, the functions here convert their arguments and delegate, so both give the same numbers.
 """
 
 from __future__ import annotations
@@ -34,22 +38,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motion import leg_ik
 from motion import nao_model as m
+from motion.leg_ik import LEFT_LEG_INDICES, LEG_JOINTS, RIGHT_LEG_INDICES, LegFit, SoleTarget
 
-LEG_JOINTS = ("HipYawPitch", "HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll")
-_LEFT_NAMES = tuple(f"L{j}" for j in LEG_JOINTS)
-_RIGHT_NAMES = ("LHipYawPitch",) + tuple(f"R{j}" for j in LEG_JOINTS[1:])  # RHipYawPitch = LHipYawPitch
-LEFT_LEG_INDICES: tuple[int, ...] = tuple(m.JOINT_INDEX[n] for n in _LEFT_NAMES)
-RIGHT_LEG_INDICES: tuple[int, ...] = tuple(m.JOINT_INDEX[n] for n in _RIGHT_NAMES)
-_LEFT_LO = np.array([m.JOINT_LIMITS[n][0] for n in _LEFT_NAMES])
-_LEFT_HI = np.array([m.JOINT_LIMITS[n][1] for n in _LEFT_NAMES])
-_RIGHT_LO = np.array([m.JOINT_LIMITS[n][0] for n in _RIGHT_NAMES])
-_RIGHT_HI = np.array([m.JOINT_LIMITS[n][1] for n in _RIGHT_NAMES])
-_HYP_LO, _HYP_HI = m.JOINT_LIMITS["LHipYawPitch"]
-
-_T = m.THIGH_LENGTH
-_TB = m.TIBIA_LENGTH
-_SQRT_HALF = math.sqrt(0.5)
+__all__ = ["LEG_JOINTS", "LEFT_LEG_INDICES", "RIGHT_LEG_INDICES", "Pose", "LegSolution", "LegsSolution",
+           "rot_x", "rot_y", "rot_z", "rot_axis", "rotation_angle", "leg_fk", "legs_fk", "head_fk", "camera_pose",
+           "hip_yaw_pitch_wish", "solve_legs", "balance_torso_yaw", "turn_targets"]
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -99,6 +94,17 @@ class Pose:
         """Pose with rotation Rz(yaw) Ry(pitch) Rx(roll)."""
         return Pose(rot_z(yaw) @ rot_y(pitch) @ rot_x(roll), np.array((x, y, z), dtype=float))
 
+    @staticmethod
+    def from_sole_target(target: SoleTarget) -> Pose:
+        """The Pose of a tuple-based motion.leg_ik.SoleTarget."""
+        return Pose(np.array(target.rotation).reshape(3, 3), np.array(target.position))
+
+    def to_sole_target(self) -> SoleTarget:
+        """This pose as plain float tuples (row-major rotation), the form motion.leg_ik computes with."""
+        rotation = np.asarray(self.rotation, dtype=float).ravel().tolist()
+        position = np.asarray(self.position, dtype=float).tolist()
+        return SoleTarget(tuple(rotation), tuple(position))  # type: ignore[arg-type]
+
     def compose(self, other: Pose) -> Pose:
         return Pose(self.rotation @ other.rotation, self.rotation @ other.position + self.position)
 
@@ -111,15 +117,6 @@ class Pose:
 # Forward kinematics
 
 
-_HIP_ORIGIN = {True: np.array((0.0, m.HIP_OFFSET_Y, -m.HIP_OFFSET_Z)),
-               False: np.array((0.0, -m.HIP_OFFSET_Y, -m.HIP_OFFSET_Z))}
-_FOOT_VEC = np.array((0.0, 0.0, -m.FOOT_HEIGHT))
-
-
-def _hyp_axis(left: bool) -> tuple[float, float, float]:
-    return m.L_HIP_YAW_PITCH_AXIS if left else m.R_HIP_YAW_PITCH_AXIS
-
-
 def leg_fk(q: np.ndarray | tuple[float, ...], left: bool) -> Pose:
     """Sole pose in the torso frame for leg angles q = (HipYawPitch, HipRoll, HipPitch, Knee, AnklePitch, AnkleRoll).
 
@@ -127,17 +124,7 @@ def leg_fk(q: np.ndarray | tuple[float, ...], left: bool) -> Pose:
     A = Rot(axis, q0) Rx(q1), the sole is hip + A (-T s2 - Tb s23 - F s234 c5, F s5, -T c2 - Tb c23 - F c234 c5)
     and its rotation A Ry(q2 + q3 + q4) Rx(q5) (s23 = sin(q2 + q3) etc., T thigh, Tb tibia, F foot height).
     """
-    q0, q1, q2, q3, q4, q5 = (float(v) for v in q)
-    a = rot_axis(_hyp_axis(left), q0) @ rot_x(q1)
-    q23 = q2 + q3
-    q234 = q23 + q4
-    s234, c234 = math.sin(q234), math.cos(q234)
-    s5, c5 = math.sin(q5), math.cos(q5)
-    local = np.array((-_T * math.sin(q2) - _TB * math.sin(q23) - m.FOOT_HEIGHT * s234 * c5,
-                      m.FOOT_HEIGHT * s5,
-                      -_T * math.cos(q2) - _TB * math.cos(q23) - m.FOOT_HEIGHT * c234 * c5))
-    ry_rx = np.array(((c234, s234 * s5, s234 * c5), (0.0, c5, -s5), (-s234, c234 * s5, c234 * c5)))
-    return Pose(a @ ry_rx, _HIP_ORIGIN[left] + a @ local)
+    return Pose.from_sole_target(leg_ik.leg_fk(tuple(float(v) for v in q), left))
 
 
 def legs_fk(angles: tuple[float, ...] | np.ndarray) -> tuple[Pose, Pose]:
@@ -172,6 +159,12 @@ class LegSolution:
     clamped: bool
     length_ok: bool
 
+    @staticmethod
+    def from_fit(fit: LegFit) -> LegSolution:
+        """The solution of a tuple-based motion.leg_ik.LegFit (angles as an array)."""
+        return LegSolution(np.array(fit.angles), fit.reachable, fit.position_error_mm, fit.rotation_error_rad,
+                           fit.clamped, fit.length_ok)
+
 
 @dataclass(frozen=True)
 class LegsSolution:
@@ -189,90 +182,18 @@ class LegsSolution:
         angles[list(RIGHT_LEG_INDICES[1:])] = self.right.angles[1:]
 
 
-def _knee_angle(length: float) -> tuple[float, bool]:
-    """Knee bend from the hip-ankle distance: L^2 = T^2 + Tb^2 + 2 T Tb cos(q3) (law of cosines)."""
-    c = (length * length - _T * _T - _TB * _TB) / (2.0 * _T * _TB)
-    ok = -1.0 <= c <= 1.0
-    return math.acos(max(-1.0, min(1.0, c))), ok
-
-
-def _ankle_to_hip(target: Pose, left: bool) -> tuple[np.ndarray, np.ndarray]:
-    """(ankle position in the torso frame, hip-to-ankle vector in the torso frame)."""
-    ankle = target.position - target.rotation @ _FOOT_VEC
-    return ankle, ankle - _HIP_ORIGIN[left]
-
-
 def hip_yaw_pitch_wish(target: Pose, left: bool) -> float:
-    """The HipYawPitch one leg needs to reach `target` exactly on its own (step 1 of the IK).
-
-    With n = Rx(+-pi/4) R_hip = Ry(q0) Rx(b) Ry(q2): q0 = atan2(n01, n21) (left; negated arguments for the right,
-    where b < 0). Column 1 of R_hip = R_foot Rx(-q5) Ry(-(q3 + q4)) is R_foot (0, cos q5, -sin q5) because Ry keeps
-    the y axis, so only the ankle roll q5 = atan2(v_y, v_z) is needed (v: hip seen from the ankle, foot frame).
-    """
-    r = target.rotation
-    _, d = _ankle_to_hip(target, left)
-    v = r.T @ (-d)
-    q5 = math.atan2(v[1], v[2])
-    c5, s5 = math.cos(q5), math.sin(q5)
-    (r01, r02), (r11, r12), (r21, r22) = r[:, 1:].tolist()
-    cx, cy, cz = r01 * c5 - r02 * s5, r11 * c5 - r12 * s5, r21 * c5 - r22 * s5
-    if left:   # Rx(+pi/4); b = q1 + 45 deg > 0 over the whole hip-roll range
-        return math.atan2(cx, _SQRT_HALF * (cy + cz))
-    return math.atan2(-cx, -_SQRT_HALF * (cz - cy))  # Rx(-pi/4); b = q1 - 45 deg < 0
+    """The HipYawPitch one leg needs to reach `target` exactly on its own (step 1 of the IK; see
+    motion.leg_ik.hip_yaw_pitch_wish for the Y-X-Y decomposition)."""
+    return leg_ik.hip_yaw_pitch_wish(target.to_sole_target(), left)
 
 
-def _solve_with_hyp(target: Pose, left: bool, q0: float) -> tuple[np.ndarray, bool]:
-    """Step 3: the five remaining angles with HipYawPitch fixed at q0. Returns (6 angles, length_ok)."""
-    _, d = _ankle_to_hip(target, left)
-    p = rot_axis(_hyp_axis(left), q0)
-    dp = p.T @ d  # hip-to-ankle in the frame after HipYawPitch
-    q3, ok = _knee_angle(math.sqrt(float(dp @ dp)))
-    q1 = math.atan2(dp[1], -dp[2])
-    r = math.hypot(dp[1], dp[2])
-    e_x = -_TB * math.sin(q3)
-    e_z = -_T - _TB * math.cos(q3)
-    q2 = math.atan2(-dp[0], r) - math.atan2(-e_x, -e_z)
-    q = (p @ rot_x(q1) @ rot_y(q2 + q3)).T @ target.rotation  # = Ry(q4) Rx(q5) when reachable
-    q4 = math.atan2(-q[2, 0], q[0, 0])
-    q5 = math.atan2(-q[1, 2], q[1, 1])
-    return np.array((q0, q1, q2, q3, q4, q5)), ok
-
-
-def _finish(target: Pose, left: bool, raw: np.ndarray, length_ok: bool, tol_mm: float, tol_rad: float,
-            hyp_clamped: bool) -> LegSolution:
-    lo, hi = (_LEFT_LO, _LEFT_HI) if left else (_RIGHT_LO, _RIGHT_HI)
-    angles = np.minimum(np.maximum(raw, lo), hi)
-    clamped = hyp_clamped or bool(np.any(np.abs(angles - raw) > 1e-9))
-    got = leg_fk(angles, left)
-    e = got.position - target.position
-    pos_err = math.sqrt(float(e @ e))
-    # angle of got^T target from its trace, trace(A^T B) = sum(A * B)
-    rot_err = math.acos(max(-1.0, min(1.0, (float(np.vdot(got.rotation, target.rotation)) - 1.0) * 0.5)))
-    reachable = length_ok and not clamped and pos_err <= tol_mm and rot_err <= tol_rad
-    return LegSolution(angles, reachable, pos_err, rot_err, clamped, length_ok)
-
-
-def solve_legs(left: Pose, right: Pose, ratio: float = 0.5, tol_mm: float = 0.1,
-               tol_rad: float = math.radians(0.1)) -> LegsSolution:
+def solve_legs(left: Pose, right: Pose, ratio: float = 0.5, tol_mm: float = leg_ik.REACH_TOL_MM,
+               tol_rad: float = leg_ik.REACH_TOL_RAD) -> LegsSolution:
     """Both legs' angles for sole targets in the torso frame (shared HipYawPitch blended with `ratio`:
     0.5 = mean, 1 = the left leg's wish, 0 = the right leg's). Angles are always within the joint limits."""
-    q0 = ratio * hip_yaw_pitch_wish(left, True) + (1.0 - ratio) * hip_yaw_pitch_wish(right, False)
-    wanted = q0
-    q0 = min(max(q0, _HYP_LO), _HYP_HI)
-    ql, okl = _solve_with_hyp(left, True, q0)
-    qr, okr = _solve_with_hyp(right, False, q0)
-    hyp_clamped = q0 != wanted
-    return LegsSolution(_finish(left, True, ql, okl, tol_mm, tol_rad, hyp_clamped),
-                        _finish(right, False, qr, okr, tol_mm, tol_rad, hyp_clamped))
-
-
-def _turned(target: Pose, rz_t: np.ndarray) -> Pose:
-    return Pose(rz_t @ target.rotation, rz_t @ target.position)
-
-
-def _wish_difference(left: Pose, right: Pose, yaw: float) -> float:
-    rz_t = rot_z(-yaw)
-    return hip_yaw_pitch_wish(_turned(left, rz_t), True) - hip_yaw_pitch_wish(_turned(right, rz_t), False)
+    fit_l, fit_r = leg_ik.solve_two_legs(left.to_sole_target(), right.to_sole_target(), ratio, tol_mm, tol_rad)
+    return LegsSolution(LegSolution.from_fit(fit_l), LegSolution.from_fit(fit_r))
 
 
 def balance_torso_yaw(left: Pose, right: Pose, max_yaw: float = 0.5, iterations: int = 6,
@@ -283,21 +204,10 @@ def balance_torso_yaw(left: Pose, right: Pose, max_yaw: float = 0.5, iterations:
     walking engine that may choose its torso heading freely avoids the shared-joint residual. Secant iteration on
     f(yaw) = wish_left(yaw) - wish_right(yaw), which is nearly linear (slope about 2.7); 0 for mirror-symmetric feet.
     """
-    f0 = _wish_difference(left, right, 0.0)
-    if abs(f0) <= tol_rad:
-        return 0.0
-    y0, y1 = 0.0, min(max(-f0 / 2.7, -max_yaw), max_yaw)
-    f1 = _wish_difference(left, right, y1)
-    for _ in range(iterations):
-        if abs(f1) <= tol_rad or f1 == f0:
-            break
-        y2 = min(max(y1 - f1 * (y1 - y0) / (f1 - f0), -max_yaw), max_yaw)
-        y0, f0, y1 = y1, f1, y2
-        f1 = _wish_difference(left, right, y1)
-    return y1
+    return leg_ik.balance_torso_yaw(left.to_sole_target(), right.to_sole_target(), max_yaw, iterations, tol_rad)
 
 
 def turn_targets(left: Pose, right: Pose, yaw: float) -> tuple[Pose, Pose]:
     """The two sole targets seen from a torso turned by `yaw` about its z axis."""
-    rz_t = rot_z(-yaw)
-    return _turned(left, rz_t), _turned(right, rz_t)
+    return (Pose.from_sole_target(leg_ik.turned(left.to_sole_target(), yaw)),
+            Pose.from_sole_target(leg_ik.turned(right.to_sole_target(), yaw)))

@@ -25,8 +25,9 @@ How it walks (each step lasts T = step_period_ms; the support foot alternates):
   the midpoint between the feet at the end of the step; its lateral deviation from the straight path is scaled by
   sway_gain (ramped up over start_sway_steps when starting, down over stop_sway_steps when stopping).
   The hip centre is the CoM shifted by torso_offset_x_mm, at hip_height_mm; the torso faces the mean foot heading,
-  corrected (kinematics.balance_torso_yaw) so that both legs want the same HipYawPitch: feet are placed exactly.
-- Leg angles come from the analytic IK (motion.kinematics); the support ankle roll gets + ankle_roll_gyro_gain *
+  corrected (leg_ik.balance_torso_yaw) so that both legs want the same HipYawPitch: feet are placed exactly.
+- Leg angles come from the analytic IK (motion.leg_ik, the tuple-based core of motion.kinematics, cheap enough to
+  run every frame); the support ankle roll gets + ankle_roll_gyro_gain *
   low-passed gyro_x (and pitch likewise, gain 0 by default). The support switch is timed, or (fsr_support_switch)
   happens when the swing foot carries fsr_switch_weight_fraction of the load after fsr_switch_min_phase.
 - Output: a final per-joint speed limiter (joint_speed_margin x NAO maximum) and the joint limits.
@@ -37,29 +38,28 @@ from __future__ import annotations
 
 import enum
 import math
-
-import numpy as np
+from typing import Sequence
 
 from dribble.representations import JointRequest, MotionMode, MotionRequest, Odometry, SensorFrame
+from motion import leg_ik, mat3
 from motion import nao_model as m
 from motion.engine import MotionOutput
-from motion.kinematics import Pose, balance_torso_yaw, rot_y, rot_z, solve_legs, turn_targets
+from motion.leg_ik import LEFT_LEG_INDICES, RIGHT_LEG_INDICES, SoleTarget
 from motion.lipm import LipmSegment, fit_lipm_segment, lipm_time_constant
 from motion.pose2 import Pose2, interpolate, midpoint, normalize_angle
 from motion.step_planner import (ZERO_SPEED, SpeedLimits, WalkSpeed, clip_speed, place_footstep, ramp_speed,
                                  swing_height, swing_progress)
 from motion.walk_params import WalkingSettings
 
-_LO = np.array(m.LIMITS_MIN)
-_HI = np.array(m.LIMITS_MAX)
-_MAX_SPEED = np.array(m.MAX_SPEED)
+_LO = tuple(m.LIMITS_MIN)
+_HI = tuple(m.LIMITS_MAX)
 _HEAD_YAW = m.JOINT_INDEX["HeadYaw"]
 _HEAD_PITCH = m.JOINT_INDEX["HeadPitch"]
 _ANKLE_ROLL = {True: m.JOINT_INDEX["LAnkleRoll"], False: m.JOINT_INDEX["RAnkleRoll"]}
 _ANKLE_PITCH = {True: m.JOINT_INDEX["LAnklePitch"], False: m.JOINT_INDEX["RAnklePitch"]}
 _LEG_JOINTS = {i for i, n in enumerate(m.JOINT_NAMES) if "Hip" in n or "Knee" in n or "Ankle" in n}
 _HEAD_JOINTS = {_HEAD_YAW, _HEAD_PITCH}
-_BODY_JOINTS = np.array([i for i in range(m.NUM_JOINTS) if i not in _HEAD_JOINTS])
+_BODY_JOINTS = tuple(i for i in range(m.NUM_JOINTS) if i not in _HEAD_JOINTS)
 _SETTLED_RAD = 1e-3
 
 
@@ -114,14 +114,14 @@ class WalkingEngine:
         self._stiffness = tuple(params.leg_stiffness if i in _LEG_JOINTS else
                                 params.head_stiffness if i in _HEAD_JOINTS else params.arm_stiffness
                                 for i in range(m.NUM_JOINTS))
-        self._max_step_rate = _MAX_SPEED * params.joint_speed_margin
-        self._transition_rate = np.minimum(self._max_step_rate, params.stand_transition_speed_rad_s)
-        self._torso_pitch_rot_t = rot_y(math.radians(params.torso_pitch_deg)).T
+        self._max_step_rate = tuple(v * params.joint_speed_margin for v in m.MAX_SPEED)
+        self._transition_rate = tuple(min(v, params.stand_transition_speed_rad_s) for v in self._max_step_rate)
+        self._torso_pitch_rot_t = mat3.rot_y(-math.radians(params.torso_pitch_deg))  # = Ry(pitch)^T
         self.rejected_requests = 0
         self.unreachable_frames = 0
         self.speed_limited_frames = 0
         self.max_rotation_residual_rad = 0.0
-        self._init_state(None, np.array(m.STAND_ANGLES))
+        self._init_state(None, list(m.STAND_ANGLES))
 
     @classmethod
     def from_settings(cls, settings) -> WalkingEngine:
@@ -131,10 +131,8 @@ class WalkingEngine:
     # MotionEngine protocol
 
     def reset(self, t_ns: int, frame: SensorFrame) -> None:
-        measured = np.array(frame.joint_angles, dtype=float)
-        bad = ~np.isfinite(measured)
-        measured[bad] = np.array(m.STAND_ANGLES)[bad]
-        self._init_state(t_ns, np.minimum(np.maximum(measured, _LO), _HI))
+        measured = [float(a) if math.isfinite(a) else stand for a, stand in zip(frame.joint_angles, m.STAND_ANGLES)]
+        self._init_state(t_ns, [min(max(a, lo), hi) for a, lo, hi in zip(measured, _LO, _HI)])
 
     @property
     def is_standing(self) -> bool:
@@ -185,31 +183,31 @@ class WalkingEngine:
         self._filter_gyro(frame)
 
         if self._state is WalkState.TRANSITION:
-            desired = self._stand_angles.copy()
+            desired = list(self._stand_angles)
             rate = self._transition_rate
         else:
             if self._state is WalkState.STANDING and want_walk:
                 self._start_walking(target)
             elif self._state is WalkState.WALKING:
                 self._advance(dt, frame, target, want_walk)
-            desired = self._stand_angles.copy() if self._state is WalkState.STANDING else self._walk_angles()
+            desired = list(self._stand_angles) if self._state is WalkState.STANDING else self._walk_angles()
             rate = self._max_step_rate
         if finite:
-            desired[_HEAD_YAW] = request.head_yaw
-            desired[_HEAD_PITCH] = request.head_pitch
+            desired[_HEAD_YAW] = float(request.head_yaw)
+            desired[_HEAD_PITCH] = float(request.head_pitch)
         angles = self._limit(desired, rate, dt)
         if self._state is WalkState.TRANSITION and self._legs_settled(angles):
             self._state = WalkState.STANDING
         self._angles = angles
         odo = self._robot
         return MotionOutput(
-            JointRequest(t_ns=t_ns, angles=tuple(angles.tolist()), stiffness=self._stiffness),
+            JointRequest(t_ns=t_ns, angles=tuple(angles), stiffness=self._stiffness),
             Odometry(t_ns=t_ns, x=odo.x, y=odo.y, theta=normalize_angle(odo.theta)))
 
     # ----------------------------------------------------------------------------------------------------------
     # State
 
-    def _init_state(self, t_ns: int | None, angles: np.ndarray) -> None:
+    def _init_state(self, t_ns: int | None, angles: list[float]) -> None:
         half = self.p.foot_separation_mm * 0.5
         self._left = Pose2(0.0, half, 0.0)
         self._right = Pose2(0.0, -half, 0.0)
@@ -223,16 +221,17 @@ class WalkingEngine:
         self._gyro = [0.0, 0.0]
         self._state = WalkState.TRANSITION
         self._last_t_ns = t_ns
-        self._angles = angles.copy()
-        self._stand_angles = self._pose_angles(np.array(m.STAND_ANGLES))
+        self._angles = list(angles)
+        self._stand_angles = self._pose_angles(m.STAND_ANGLES)
 
-    def _legs_settled(self, angles: np.ndarray) -> bool:
-        return bool(np.all(np.abs(angles[_BODY_JOINTS] - self._stand_angles[_BODY_JOINTS]) < _SETTLED_RAD))
+    def _legs_settled(self, angles: list[float]) -> bool:
+        stand = self._stand_angles
+        return all(abs(angles[i] - stand[i]) < _SETTLED_RAD for i in _BODY_JOINTS)
 
     def _filter_gyro(self, frame: SensorFrame) -> None:
         a = self.p.gyro_lowpass_alpha
         for k in (0, 1):
-            g = frame.gyroscope[k]
+            g = float(frame.gyroscope[k])  # plain floats all the way to the JointRequest
             if math.isfinite(g):
                 self._gyro[k] += a * (g - self._gyro[k])
 
@@ -329,50 +328,68 @@ class WalkingEngine:
     # ----------------------------------------------------------------------------------------------------------
     # Joint angles
 
-    def _leg_targets(self) -> tuple[Pose, Pose]:
-        """Both sole poses in the torso frame from the current feet and CoM."""
+    def _leg_targets(self) -> tuple[SoleTarget, SoleTarget]:
+        """Both sole poses in the torso frame from the current feet and CoM.
+
+        The hip centre faces the mean foot heading; a foot at (x, y, theta) relative to it and at height z has the
+        pose Ry(pitch)^T (Rz(theta), (x, y, z - hip_height)) seen from the pitched torso, whose origin (the torso
+        point) is HIP_OFFSET_Z above the hip centre.
+        """
         yaw = (self._left.theta + self._right.theta) * 0.5
         c, s = math.cos(yaw), math.sin(yaw)
         off = self.p.torso_offset_x_mm
         hip = Pose2(self._com[0] + c * off, self._com[1] + s * off, yaw)
         r_t = self._torso_pitch_rot_t
-        torso_point = np.array((0.0, 0.0, m.HIP_OFFSET_Z))  # above the hip centre, in the (pitched) torso frame
-        out = []
-        for foot, z in ((self._left, self._left_z), (self._right, self._right_z)):
-            rel = hip.relative(foot)
-            p = r_t @ np.array((rel.x, rel.y, z - self.p.hip_height_mm)) - torso_point
-            out.append(Pose(r_t @ rot_z(rel.theta), p))
-        return out[0], out[1]
+        left = self._sole_target(hip.relative(self._left), self._left_z, r_t)
+        right = self._sole_target(hip.relative(self._right), self._right_z, r_t)
+        return left, right
 
-    def _pose_angles(self, base: np.ndarray) -> np.ndarray:
+    def _sole_target(self, rel: Pose2, z: float, r_t: mat3.Mat3) -> SoleTarget:
+        """The sole at `rel` from the hip centre and `z` above the ground, seen from the torso (rotation r_t)."""
+        px, py, pz = mat3.apply(r_t, (rel.x, rel.y, z - self.p.hip_height_mm))
+        return SoleTarget(mat3.mul(r_t, mat3.rot_z(rel.theta)), (px, py, pz - m.HIP_OFFSET_Z))
+
+    def _pose_angles(self, base: Sequence[float]) -> list[float]:
         """Leg angles for the current geometry, arms at the stand posture, head from `base`."""
         left, right = self._leg_targets()
-        yaw = balance_torso_yaw(left, right)
+        yaw = leg_ik.balance_torso_yaw(left, right)
         if yaw != 0.0:
-            left, right = turn_targets(left, right, yaw)
-        sol = solve_legs(left, right, self.p.hyp_blend_ratio)
-        if not sol.reachable:
+            left, right = leg_ik.turned(left, yaw), leg_ik.turned(right, yaw)
+        fit_l, fit_r = leg_ik.solve_two_legs(left, right, self.p.hyp_blend_ratio)
+        if not (fit_l.reachable and fit_r.reachable):
             self.unreachable_frames += 1
-        self.max_rotation_residual_rad = max(self.max_rotation_residual_rad, sol.left.rotation_error_rad,
-                                             sol.right.rotation_error_rad)
-        angles = np.array(m.STAND_ANGLES)
+        self.max_rotation_residual_rad = max(self.max_rotation_residual_rad, fit_l.rotation_error_rad,
+                                             fit_r.rotation_error_rad)
+        angles = list(m.STAND_ANGLES)
         angles[_HEAD_YAW], angles[_HEAD_PITCH] = base[_HEAD_YAW], base[_HEAD_PITCH]
-        sol.write_into(angles)
+        for i, v in zip(LEFT_LEG_INDICES, fit_l.angles):
+            angles[i] = v
+        for i, v in zip(RIGHT_LEG_INDICES[1:], fit_r.angles[1:]):  # the shared HipYawPitch is written once
+            angles[i] = v
         return angles
 
-    def _walk_angles(self) -> np.ndarray:
+    def _walk_angles(self) -> list[float]:
         angles = self._pose_angles(self._angles)
         support_left = not self._step.swing_is_left  # type: ignore[union-attr]
         angles[_ANKLE_ROLL[support_left]] += self.p.ankle_roll_gyro_gain * self._gyro[0]
         angles[_ANKLE_PITCH[support_left]] += self.p.ankle_pitch_gyro_gain * self._gyro[1]
         return angles
 
-    def _limit(self, desired: np.ndarray, rate: np.ndarray, dt: float) -> np.ndarray:
-        """Move from the last output towards `desired` at no more than `rate` (rad/s), within the joint limits."""
-        desired = np.minimum(np.maximum(desired, _LO), _HI)
-        step = rate * dt
-        delta = desired - self._angles
-        limited = np.minimum(np.maximum(delta, -step), step)
-        if self._state is not WalkState.TRANSITION and np.any(limited != delta):
+    def _limit(self, desired: list[float], rate: Sequence[float], dt: float) -> list[float]:
+        """Move from the last output towards `desired` at no more than `rate` (rad/s), within the joint limits.
+
+        Per joint: clip the target to [lo, hi], clip the change to +-rate dt, clip the result to [lo, hi] again
+        (a conditional clip keeps NaN as NaN, like numpy's minimum/maximum)."""
+        out = []
+        limited_any = False
+        for target, last, r, lo, hi in zip(desired, self._angles, rate, _LO, _HI):
+            target = lo if target < lo else hi if target > hi else target
+            step = r * dt
+            delta = target - last
+            limited = -step if delta < -step else step if delta > step else delta
+            limited_any = limited_any or limited != delta
+            angle = last + limited
+            out.append(lo if angle < lo else hi if angle > hi else angle)
+        if self._state is not WalkState.TRANSITION and limited_any:
             self.speed_limited_frames += 1
-        return np.minimum(np.maximum(self._angles + limited, _LO), _HI)
+        return out

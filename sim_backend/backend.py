@@ -16,6 +16,8 @@ Ground truth (`ground_truth()`) is for evaluation and logging only.
 from __future__ import annotations
 
 import math
+import os
+import sys
 import time
 
 import numpy as np
@@ -70,6 +72,9 @@ class PybulletBackend(Backend):
             raise BackendError(f"pybullet backend: unknown clock mode {mode!r} (supports lockstep, realtime)")
         if self._client is not None:
             raise BackendError("pybullet backend: already open")
+        if self.cfg.gui and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+            raise BackendError("pybullet backend: the GUI needs a display (DISPLAY is not set); use "
+                               "backend.pybullet.gui: false (headless) or --video out.gif instead")
         p = pybullet()
         client = p.connect(p.GUI if self.cfg.gui else p.DIRECT)
         if client < 0:

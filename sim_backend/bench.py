@@ -2,7 +2,8 @@
 
 real_time_factor: simulated seconds per wall-clock second of the lockstep loop (dribble.runtime) driving the
 pybullet backend and the walking engine (motion.create_engine) with a constant 100 mm/s walk request, one process,
-one thread (so: one core). The machine is shared, so each run also reports the process CPU time
+one thread (so: one core), timed from the first motion frame (building the world is not included; `reset_ms` is
+the per-episode cost). The machine is shared, so each run also reports the process CPU time
 (`real_time_factor_cpu`: simulated seconds per CPU second, insensitive to other processes taking the core) and the
 load average; the median over --runs runs is reported. reset_ms: median time of `PybulletBackend.reset()` (restore
 the saved state + place robot and ball) over 200 resets.
@@ -21,11 +22,11 @@ from dribble.runtime.loop import Loop
 from motion import create_engine
 from sim_backend.backend import PybulletBackend
 from sim_backend.episodes import Scene
-from sim_backend.walk_trials import TASKS, ScriptedCognition, _walk_settings
+from sim_backend.walk_trials import TASKS, ScriptedCognition, walk_settings
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--runs", type=int, default=3, help="runs; the median of each figure is reported (default 3)")
+    parser.add_argument("--runs", type=int, default=5, help="runs; the median of each figure is reported (default 5)")
     parser.add_argument("--seconds", type=float, default=10.0, help="simulated seconds of walking per run")
     add_config_arguments(parser)
 
@@ -34,9 +35,15 @@ def _walk_once(settings, seconds: float) -> dict:
     backend = PybulletBackend(settings)
     loop = Loop(settings.loop, backend, create_engine(settings), ScriptedCognition(TASKS["straight"]),
                 backend.percept_source())
-    cpu0, wall0 = time.process_time(), time.perf_counter()
-    result = loop.run(duration_s=seconds)
-    cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
+    start: list[float] = []
+
+    def first_frame() -> bool:  # called before every motion frame; the clocks start once the world is built
+        if not start:
+            start.extend((time.process_time(), time.perf_counter()))
+        return False
+
+    result = loop.run(duration_s=seconds, done=first_frame)
+    cpu, wall = time.process_time() - start[0], time.perf_counter() - start[1]
     return {"sim_s": result.sim_time_s, "wall_s": wall, "cpu_s": cpu}
 
 
@@ -60,7 +67,7 @@ def run(args: argparse.Namespace) -> dict:
     if args.runs < 1 or args.seconds <= 0:
         from dribble.errors import DribbleError
         raise DribbleError("bench sim: --runs must be >= 1 and --seconds > 0")
-    settings = _walk_settings(load_from_args(args).settings)
+    settings = walk_settings(load_from_args(args).settings)
     settings = dataclasses.replace(settings, backend=dataclasses.replace(
         settings.backend, pybullet=dataclasses.replace(settings.backend.pybullet, gui=False)))
     runs = [_walk_once(settings, args.seconds) for _ in range(args.runs)]

@@ -1,10 +1,9 @@
 """Configuration of the pybullet backend (`backend.pybullet` in the YAML configuration).
 
-Physics choice (measured; see sim_backend/README.md): 1/200 s steps (2 substeps per 10 ms motion frame) with 50
-solver iterations, motor position gain kp = K·dt with K = 100 1/s, and full-stiffness motor force 3.3 N·m on the
-legs. Parameters of the world and of the simulated sensors that describe *how the simulator matches reality*
-(ball rolling resistance, perception noise, camera placement) live in the calibration file named by
-`calibration_file`, not here.
+Physics choice (measured; table in sim_backend/README.md): 1/100 s steps (one physics step per 10 ms motion frame)
+with 50 solver iterations and motor position gain kp = K·dt with K = 50 1/s (kp 0.5, as K = 100 at 1/200 s), and
+full-stiffness motor force 3.3 N·m on the legs. Parameters that describe *how the simulator matches reality* (ball
+rolling resistance, perception noise, camera placement) live in the calibration file named by `calibration_file`.
 """
 
 from __future__ import annotations

@@ -18,12 +18,19 @@ def _stats(values: Sequence[float]) -> str:
     return f"{mean:.1f} [{min(values):.1f} .. {max(values):.1f}]"
 
 
+def requested_in_window(task) -> tuple[float, float, float]:
+    """The commanded (vx, vy, vtheta) averaged over the window the achieved speed is measured in."""
+    n = int(round((task.walk_s - SETTLE_S) / 0.01))
+    samples = [task.profile(SETTLE_S + 0.01 * (i + 0.5)) for i in range(n)]
+    return tuple(statistics.fmean(s[k] for s in samples) for k in range(3))  # type: ignore[return-value]
+
+
 def summarise(results: Sequence[TrialResult]) -> dict:
     """Per task: trials, falls, max tilt, achieved speed per axis (mean, min, max) and the requested speed."""
     out = {}
     for name in dict.fromkeys(r.task for r in results):
         rs = [r for r in results if r.task == name]
-        req = TASKS[name].requested
+        req = requested_in_window(TASKS[name])
         out[name] = {
             "trials": len(rs), "falls": sum(r.fell for r in rs),
             "max_tilt_deg": max(r.max_tilt_deg for r in rs),
@@ -71,8 +78,10 @@ def markdown(results: Sequence[TrialResult], settings, command: str, date: str) 
             f"{_stats([r.vtheta_deg_s for r in rs])} | {_stats([r.distance_mm for r in rs])} | "
             f"{_stats([r.turned_deg for r in rs])} | {s['real_time_factor_cpu']:.1f} / "
             f"{s['real_time_factor_wall']:.1f} |")
-    lines += ["", "Values are mean [min .. max] over the trials. The ramp's requested vx is its time-average "
-              "over the command.", "", "## Every trial", "",
+    lines += ["", "Values are mean [min .. max] over the trials. 'Requested' is the command averaged over the same "
+              "window as the achieved speed (for the ramp: its time-average there). Targets: straight >= 3 m "
+              "(31 s commanded), sideways >= 1 m (26 s), turn >= 360 deg (10 s commanded: 400 deg less the "
+              "engine's acceleration ramp), ramp 1.5 m (the integral of the ramp).", "", "## Every trial", "",
               "| task | seed | fell | max tilt | vx | vy | vtheta | distance | turned |", "|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         lines.append(f"| {r.task} | {r.seed} | {'yes' if r.fell else 'no'} | {r.max_tilt_deg:.2f} | {r.vx_mm_s:.1f} | "

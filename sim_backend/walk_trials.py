@@ -46,7 +46,7 @@ class WalkTask:
     description: str
     walk_s: float
     profile: Profile
-    requested: tuple[float, float, float]  # the nominal (vx, vy, vtheta) compared with the achieved speed
+    requested: tuple[float, float, float]  # the nominal (vx, vy, vtheta) of the task
 
 
 def _ramp(t: float, up_s: float = 10.0, hold_s: float = 5.0) -> tuple[float, float, float]:
@@ -65,7 +65,7 @@ TASKS: dict[str, WalkTask] = {
                          (0.0, 40.0, 0.0)),
     "turn": WalkTask("turn", "a full turn at 40 deg/s", 10.0, lambda t: (0.0, 0.0, TURN), (0.0, 0.0, TURN)),
     "ramp": WalkTask("ramp", "0 -> 100 -> 0 mm/s forward ramp (10 s up, 5 s hold, 10 s down)", 25.0, _ramp,
-                     (50.0 * 20.0 / 25.0 + 100.0 * 5.0 / 25.0, 0.0, 0.0)),
+                     (100.0, 0.0, 0.0)),
 }
 
 
@@ -101,7 +101,7 @@ class TrialResult:
     cpu_s: float  # process CPU time (the machine is shared; this is the one-core cost)
 
 
-def _walk_settings(settings):
+def walk_settings(settings):
     return dataclasses.replace(settings, motion=dataclasses.replace(settings.motion, engine="walk"),
                                loop=dataclasses.replace(settings.loop, clock="lockstep"))
 
@@ -109,7 +109,7 @@ def _walk_settings(settings):
 def run_trial(settings, task: WalkTask, seed: int, time_scale: float = 1.0,
               on_frame: Optional[Callable[[PybulletBackend], None]] = None) -> TrialResult:
     """One seeded trial; `time_scale` < 1 shortens the walk (tests)."""
-    settings = _walk_settings(settings)
+    settings = walk_settings(settings)
     backend = PybulletBackend(dataclasses.replace(
         settings, backend=dataclasses.replace(settings.backend, pybullet=dataclasses.replace(
             settings.backend.pybullet, seed=seed))))
@@ -174,7 +174,7 @@ def trajectory_digest(settings, seed: int, task: str = "straight", seconds: floa
     determinism check: same seed -> same digest, in one process and across processes)."""
     import hashlib
 
-    settings = _walk_settings(settings)
+    settings = walk_settings(settings)
     pb = dataclasses.replace(settings.backend.pybullet, seed=seed)
     backend = PybulletBackend(dataclasses.replace(settings, backend=dataclasses.replace(settings.backend, pybullet=pb)))
     h = hashlib.sha256()

@@ -2,6 +2,9 @@
 
 The greedy action of each ρ-state gives a speed vx*(ρ_i); between the state centres the policy interpolates
 linearly, vx(ρ) = interp(ρ, ρ_i, vx*(ρ_i)), which turns the 55-pair M1 table into a continuous function (Fig. 5).
+States the agent never visited (their Q row still all q0) carry no information and are left out of the
+interpolation, and in a visited state the greedy action is taken among the actions tried there; beyond the
+outermost visited states the speed is held.
 Files hold the Q-table, the model name and a JSON metadata string; loaded with allow_pickle=False.
 """
 
@@ -29,12 +32,23 @@ class InterpolatedPolicy:
         self.model = model
         self.Q = Q
         self.metadata = metadata or {}
-        self.rho_centres = np.asarray(model.spec.features[0].values, dtype=float)
+        centres = np.asarray(model.spec.features[0].values, dtype=float)
         actions = np.asarray(model.spec.actions, dtype=float)
-        self.vx_greedy = actions[Q.argmax(axis=1)]
+        q0 = float(self.metadata.get("q0", 0.0))
+        # A state whose row still holds the initial value q0 everywhere was never updated (never visited): its
+        # argmax would be an arbitrary first action, so the policy interpolates over the visited states only.
+        tried = Q != q0
+        self.visited = np.any(tried, axis=1)
+        if not self.visited.any():
+            raise ConfigError(f"model {model.name}: the Q-table was never updated (all entries {q0})")
+        # greedy among the actions actually tried in the state (an untried action's q0 is no estimate)
+        masked = np.where(tried, Q, -np.inf)[self.visited]
+        self.rho_centres = centres[self.visited]
+        self.vx_greedy = actions[masked.argmax(axis=1)]
 
     def vx(self, rho: float) -> float:
-        """Continuous greedy speed (mm/s) at robot–ball distance ρ (mm), clamped at the outer state centres."""
+        """Continuous greedy speed (mm/s) at robot–ball distance ρ (mm): linear interpolation between the greedy
+        speeds of the visited ρ-states, held constant beyond the outermost visited ones."""
         return float(np.interp(rho, self.rho_centres, self.vx_greedy))
 
     def save(self, path: Path) -> None:

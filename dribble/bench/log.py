@@ -11,6 +11,8 @@ draining its queue and closing the file, so all of its work is counted. Figures 
 - `overhead_vs_bare_loop_pct`: the same added time relative to this bare benchmark loop's own cost per frame
   (which is tiny: no walking engine, no simulator — so this ratio is much larger than on a real stack);
 - `replay_real_time_factor`: logged seconds replayed per wall second (`dribble replay` on the recorded log);
+- `replay_log_real_time_factor` (with --replay-log LOG): the same for a given log and the cognition it names,
+  with `replay_log_cognition_share`, the share of replay time spent inside that cognition's update;
 - `realtime_motion_compute_*`: in a short realtime run, the motion thread's per-frame compute time (LoopTiming
   compute_us) without/with the recorder: how much the recorder's queue append and GIL sharing delay motion.
 """
@@ -26,6 +28,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--runs", type=int, default=5, help="runs; the median of each figure is reported")
     parser.add_argument("--realtime-s", type=float, default=2.0,
                         help="length of each realtime run measuring motion-thread delay (0: skip; default 2)")
+    parser.add_argument("--replay-log", metavar="LOG",
+                        help="also replay this log (with the cognition factory it names) --runs times and report "
+                             "its real-time factor (key replay_log_real_time_factor)")
 
 
 def _loop(settings, observers, ball):
@@ -40,7 +45,7 @@ def _loop(settings, observers, ball):
 def _recorder(path, loaded, realtime: bool):
     from dribble.mcaplog.metadata import run_metadata
     from dribble.mcaplog.recorder import Recorder
-    meta = run_metadata(loaded.merged.data, seed=0, robot="bench",
+    meta = run_metadata(loaded.settings, seed=0, robot="bench",
                         cognition="dribble.mcaplog.follow:follow_ball_cognition")
     return Recorder(path, meta, block_when_full=not realtime)
 
@@ -116,6 +121,17 @@ def run(args: argparse.Namespace) -> dict:
             p50_0, p99_0 = _realtime_compute(loaded, args.realtime_s, None)
             p50_1, p99_1 = _realtime_compute(loaded, args.realtime_s, Path(tmp) / "realtime.mcap")
             out = {"realtime_motion_compute_p50_us": [p50_0, p50_1], "realtime_motion_compute_p99_us": [p99_0, p99_1]}
+    if args.replay_log:
+        from dribble.mcaplog.reader import LogScanner
+        from dribble.mcaplog.replay import resolve_factory
+        scan = LogScanner(args.replay_log)
+        scan.close()
+        factory = resolve_factory(scan.metadata.get("cognition", ""), trusted=False)
+        reports = [replay(args.replay_log, factory) for _ in range(args.runs)]
+        if not all(r.identical for r in reports):
+            raise DribbleError(f"bench log: replay of {args.replay_log} diverged: {reports[0].first_divergence}")
+        out["replay_log_real_time_factor"] = statistics.median(r.real_time_factor for r in reports)
+        out["replay_log_cognition_share"] = statistics.median(r.cognition_s / r.wall_s for r in reports)
     added = [r - b for r, b in zip(recorded, bare)]
     added_med = statistics.median(added)
     bare_med = statistics.median(bare)

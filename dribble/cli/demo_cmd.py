@@ -18,6 +18,7 @@ def register(sub) -> None:
                                    "simulator, prints the indices and writes a run folder (config, seed, versions, "
                                    "MCAP log, trajectory plot).")
     p.add_argument("--scene", default="1", help="scene name or number from behaviour/scenes.yaml (default 1)")
+    p.add_argument("--scenes-file", type=Path, metavar="FILE", help="scenes YAML (default behaviour/scenes.yaml)")
     p.add_argument("--seed", type=int, default=0, help="noise seed (default 0)")
     p.add_argument("--gui", action="store_true", help="show the pybullet GUI (needs a display)")
     p.add_argument("--video", type=Path, metavar="OUT.gif", help="also write a GIF of the run (software renderer)")
@@ -37,14 +38,18 @@ def run(args: argparse.Namespace) -> int:
 
     loaded = load_from_args(args)
     settings = simulation_settings(loaded.settings, seed=args.seed, gui=args.gui)
-    scenes = load_scenes()
+    scenes = load_scenes(args.scenes_file) if args.scenes_file else load_scenes()
     spec = scenes.scene(args.scene)       # unknown scene: clear error before anything starts
     name = scenes.scene_name(args.scene)
+    video = None
+    if args.video is not None:
+        from sim_backend.video import GifRecorder
+        video = GifRecorder(args.video)      # bad path or missing Pillow: clear error before the run
     folder = new_run_folder("demo", f"{name}-seed{args.seed}", args.out)
     write_provenance(folder, loaded, args.seed, {"scene": name, "scene_spec": spec.__dict__})
     w0 = time.perf_counter()
     t_walk = measure_t_walk(loaded.settings, scenes, name, seed=args.seed)
-    observers, recorder, video = [], None, None
+    observers, recorder = [], None
     runner = None
     try:
         runner = SceneRunner(settings, scenes)
@@ -53,13 +58,12 @@ def run(args: argparse.Namespace) -> int:
             from dribble.mcaplog.recorder import GroundTruthTap
             observers = [recorder, GroundTruthTap(recorder, runner.session.backend.ground_truth)]
             runner.session.loop.observers = tuple(observers)
-        if args.video is not None:
-            from sim_backend.video import GifRecorder
-            video = GifRecorder(runner.session.backend, args.video)
-            runner.session.frame_hooks.append(video.on_frame)
+        if video is not None:
+            backend = runner.session.backend
+            runner.session.frame_hooks.append(lambda gt: video.on_frame(backend))
         result = runner.run(name, args.seed)
         if recorder is not None:
-            recorder.record(EPISODE_TOPIC, _summary(result))
+            recorder.record(EPISODE_TOPIC, _summary(result, scenes))
     finally:
         if runner is not None:
             runner.close()
@@ -93,22 +97,16 @@ def _recorder(path: Path, loaded, settings, seed: int, scene: str):
     from dribble.mcaplog.metadata import run_metadata
     from dribble.mcaplog.recorder import Recorder
     pb = settings.backend.pybullet
-    meta = run_metadata(loaded.merged.data, seed=seed, robot="nao-sim",
+    meta = run_metadata(settings, seed=seed, robot="nao-sim",
                         cognition="behaviour.dribbling_cognition:create_cognition",
                         calibration=pb.calibration_file, scene=scene, backend="pybullet")
     return Recorder(path, meta, block_when_full=True, ball_diameter_mm=65.0 if pb.ball == "orange_65mm" else 100.0,
                     target_xy_mm=(settings.behaviour.target_x_mm, settings.behaviour.target_y_mm))
 
 
-def _summary(result):
+def _summary(result, scenes):
     from dribble.representations import EpisodeSummary
-    final = result.ball_path[-1]
+    bx, by = result.ball_path[-1]
+    psi = ((scenes.target_x_mm - bx) ** 2 + (scenes.target_y_mm - by) ** 2) ** 0.5
     return EpisodeSummary(t_ns=int(round(result.time_s * 1e9)), episode=0, scene=result.scene, outcome=result.reason,
-                          success=result.success, time_s=result.time_s, faults_pct=result.faults_pct,
-                          final_psi=_distance_to_target(final))
-
-
-def _distance_to_target(ball_xy) -> float:
-    from behaviour.scenes import load_scenes
-    s = load_scenes()
-    return ((s.target_x_mm - ball_xy[0]) ** 2 + (s.target_y_mm - ball_xy[1]) ** 2) ** 0.5
+                          success=result.success, time_s=result.time_s, faults_pct=result.faults_pct, final_psi=psi)

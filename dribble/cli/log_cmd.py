@@ -102,6 +102,10 @@ def _replay(args: argparse.Namespace) -> int:
     factory = resolve_factory(spec, trusted=args.cognition is not None)
     report = replay(args.log, factory, overlays=args.config, policy=args.policy, stop_at_first=args.check,
                     cognition_name=spec)
+    if report.config_keys_from_defaults:
+        keys = report.config_keys_from_defaults
+        print(f"dribble: note: {len(keys)} config key(s) are not in the recorded config and come from today's "
+              f"defaults: {', '.join(keys[:8])}{', ...' if len(keys) > 8 else ''}", file=sys.stderr)
     if not report.log_complete:
         print(f"dribble: warning: {args.log}: {report.log_problem}; replayed the complete part "
               f"({report.incomplete_frames} cognition frame(s) at the cut end skipped)", file=sys.stderr)
@@ -116,6 +120,9 @@ def _replay(args: argparse.Namespace) -> int:
         for key, n in sorted(report.differences.items()):
             print(f"  {key}: differs in {n} frames")
     if report.first_divergence is not None:
-        print(f"dribble: first divergence: {report.first_divergence.describe()}", file=sys.stderr)
-        return 1
+        if args.check:
+            print(f"dribble: first divergence: {report.first_divergence.describe()}", file=sys.stderr)
+            return 1
+        if not args.json:
+            print(f"  first difference: {report.first_divergence.describe()}")
     return 0 if report.frames > 0 else 1

@@ -41,12 +41,12 @@ def register(sub) -> None:
     w.set_defaults(handler=_walk)
 
 
-def _tasks(spec: str) -> list[str]:
+def _tasks(spec: str, option: str = "--tasks") -> list[str]:
     from sim_backend.walk_trials import TASKS
     names = [s.strip() for s in spec.split(",") if s.strip()]
     unknown = [n for n in names if n not in TASKS]
     if unknown or not names:
-        raise DribbleError(f"--tasks: unknown task(s) {', '.join(unknown) or '(none)'}; known: {', '.join(TASKS)}")
+        raise DribbleError(f"{option}: unknown task(s) {', '.join(unknown) or '(none)'}; known: {', '.join(TASKS)}")
     return names
 
 
@@ -82,7 +82,7 @@ def _walk(args: argparse.Namespace) -> int:
     from sim_backend.video import GifRecorder
     from sim_backend.walk_trials import TASKS, run_trial
 
-    _tasks(args.task)
+    _tasks(args.task, "--task")
     if not 0.0 < args.time_scale <= 1.0:
         raise DribbleError("--time-scale must be in (0, 1]")
     settings = load_from_args(args).settings

@@ -24,6 +24,7 @@ def register(sub) -> None:
     p.add_argument("--profile", default="sim",
                    help="sim (nominal simulator), robot-like (calibration/robot_like.yaml: the simulator "
                         "standing in for the physical NAO) or a calibration overlay FILE")
+    p.add_argument("--scenes-file", type=Path, metavar="FILE", help="scenes YAML (default behaviour/scenes.yaml)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", type=Path, metavar="DIR", help="output folder (default runs/validate/<profile>)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
@@ -40,7 +41,8 @@ def run(args: argparse.Namespace) -> int:
     out = args.out or Path("runs") / "validate" / profile
     spec = ValidateSpec(scenes=tuple(s.strip() for s in args.scenes.split(",") if s.strip()), runs=args.runs,
                         seed=args.seed, out=str(out), profile_overlays=overlays, robot=args.robot,
-                        location=args.location, scenario=args.scenario, config=tuple(args.config))
+                        location=args.location, scenario=args.scenario, config=tuple(args.config),
+                        scenes_file=str(args.scenes_file) if args.scenes_file else None)
     try:
         table = validate(spec, args.workers, progress=not args.json)
     except KeyboardInterrupt:

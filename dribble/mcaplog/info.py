@@ -39,6 +39,7 @@ def log_info(path: str | Path) -> dict[str, Any]:
         "recording_cut": scan.end_problem if scan.complete else None,
         "messages": sum(t["count"] for t in topics.values()),
         "dropped": int(end["dropped"]) if "dropped" in end else None,
+        "unencodable": int(end["unencodable"]) if "unencodable" in end else None,
         "start_ns": t_first,
         "end_ns": t_last,
         "duration_s": (t_last - t_first) * 1e-9 if t_first is not None else 0.0,
@@ -55,7 +56,8 @@ def format_info(info: dict[str, Any]) -> str:
              + ("" if info["complete"] else "  (dribble log recover can salvage it)"),
              *([f"recording  cut: {info['recording_cut']}"] if info.get("recording_cut") else []),
              f"duration   {info['duration_s']:.3f} s, {info['messages']} messages"
-             + (f", {info['dropped']} dropped while recording" if info.get("dropped") else "")]
+             + (f", {info['dropped']} dropped while recording" if info.get("dropped") else "")
+             + (f", {info['unencodable']} not loggable (NaN/inf)" if info.get("unencodable") else "")]
     for k, v in info["metadata"].items():
         lines.append(f"{k:10s} {v}")
     lines.append("topics:")

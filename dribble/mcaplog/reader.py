@@ -26,6 +26,7 @@ from mcap.records import Channel, Chunk, Footer, Header, Message, Metadata, Sche
 from dribble.errors import RepresentationError
 from dribble.jsonrepr import Representation
 from dribble.mcaplog import FORMAT_NAME, FORMAT_VERSION
+from dribble.mcaplog.decode import decode
 from dribble.mcaplog.recorder import LogError
 from dribble.mcaplog.topics import class_for_schema
 
@@ -59,7 +60,7 @@ class LogMessage:
         if cls is None:
             raise LogError(f"topic {self.topic}: schema {self.schema_name!r} is not a dribble representation")
         try:
-            return cls.from_json(self.data)
+            return decode(cls, self.data)
         except RepresentationError as exc:
             raise LogError(f"topic {self.topic} message {self.sequence} (t={self.log_time} ns): {exc}") from None
 
@@ -96,8 +97,8 @@ class LogScanner:
         self.problem: Optional[str] = None
         self.channels: dict[int, Channel] = {}
         self.schemas: dict[int, Schema] = {}
+        self._routes: dict[int, Optional[tuple[str, str]]] = {}
         self._started = False
-        self._peek: Optional[Iterator[Any]] = None
         self._first: list[Any] = []
         self._open()
 
@@ -119,8 +120,9 @@ class LogScanner:
                     break
         except READ_ERRORS as exc:
             self._file.close()
-            raise LogError(f"{self.path}: truncated or corrupt before its log metadata ({describe_read_error(exc)}); "
-                           "nothing can be recovered from it") from None
+            why = describe_read_error(exc)
+            raise LogError(f"{self.path}: truncated or corrupt before its log metadata ({why}); nothing can be "
+                           "recovered from it") from None
         if self.require_dribble:
             topics = self._foreign_topics()
             self._file.close()
@@ -130,6 +132,7 @@ class LogScanner:
 
     def _foreign_topics(self) -> list[str]:
         self.topics = frozenset()  # collect channels only
+        self._routes.clear()
         try:
             for record in _chain(self._first, self._records):
                 if isinstance(record, Channel):
@@ -171,8 +174,10 @@ class LogScanner:
             for record in _chain(self._first, self._records):
                 if isinstance(record, Schema):
                     self.schemas[record.id] = record
+                    self._routes.clear()
                 elif isinstance(record, Channel):
                     self.channels[record.id] = record
+                    self._routes.clear()
                 elif isinstance(record, Chunk):
                     yield from self._chunk_messages(record)
                 elif isinstance(record, Message):
@@ -205,14 +210,22 @@ class LogScanner:
         cut = self.other_metadata.get("dribble-recover", {}).get("problem")
         return f"recovered from a cut recording ({cut})" if cut else None
 
+    def _route(self, channel_id: int) -> Optional[tuple[str, str]]:
+        """(topic, schema name) of a channel, or None when its topic is filtered out (cached per channel)."""
+        route = self._routes.get(channel_id, _UNKNOWN)
+        if route is _UNKNOWN:
+            ch = self.channels.get(channel_id)
+            if ch is None:
+                raise McapError(f"message on unknown channel id {channel_id}")
+            schema = self.schemas.get(ch.schema_id)
+            wanted = self.topics is None or ch.topic in self.topics
+            route = (ch.topic, schema.name if schema is not None else "") if wanted else None
+            self._routes[channel_id] = route
+        return route
+
     def _message(self, channel_id: int, sequence: int, log_time: int, data: bytes) -> Optional[LogMessage]:
-        ch = self.channels.get(channel_id)
-        if ch is None:
-            raise McapError(f"message on unknown channel id {channel_id}")
-        if self.topics is not None and ch.topic not in self.topics:
-            return None
-        schema = self.schemas.get(ch.schema_id)
-        return LogMessage(ch.topic, schema.name if schema is not None else "", log_time, data, sequence)
+        route = self._route(channel_id)
+        return None if route is None else LogMessage(route[0], route[1], log_time, data, sequence)
 
     # mcap's own chunk parsing is generic and slow (it dominated replay time); a chunk's records are parsed here
     # directly: opcode u8, length u64, then for a message channel u16, sequence u32, log/publish time u64, data.
@@ -220,30 +233,32 @@ class LogScanner:
         data = _chunk_data(chunk)
         pos, end_all = 0, len(data)
         head, msg = _RECORD_HEAD.unpack_from, _MESSAGE_HEAD.unpack_from
+        routes = self._routes
         while pos < end_all:
             opcode, length = head(data, pos)
             pos += 9
             end = pos + length
             if opcode == _MESSAGE:
                 channel_id, sequence, log_time, _ = msg(data, pos)
-                ch = self.channels.get(channel_id)
-                if ch is None:
-                    raise McapError(f"message on unknown channel id {channel_id}")
-                if self.topics is None or ch.topic in self.topics:
-                    m = self._message(channel_id, sequence, log_time, data[pos + 22:end])
-                    if m is not None:
-                        yield m
+                route = routes.get(channel_id, _UNKNOWN)
+                if route is _UNKNOWN:
+                    route = self._route(channel_id)
+                if route is not None:
+                    yield LogMessage(route[0], route[1], log_time, data[pos + 22:end], sequence)
             elif opcode == _SCHEMA:
                 schema = Schema.read(ReadDataStream(io.BytesIO(data[pos:end])))
                 self.schemas[schema.id] = schema
+                routes.clear()
             elif opcode == _CHANNEL:
                 channel = Channel.read(ReadDataStream(io.BytesIO(data[pos:end])))
                 self.channels[channel.id] = channel
+                routes.clear()
             pos = end
         if pos != end_all:
             raise McapError("chunk records overrun the chunk")
 
 
+_UNKNOWN: Any = object()
 _RECORD_HEAD = struct.Struct("<BQ")
 _MESSAGE_HEAD = struct.Struct("<HIQQ")
 _MESSAGE, _SCHEMA, _CHANNEL = int(Opcode.MESSAGE), int(Opcode.SCHEMA), int(Opcode.CHANNEL)

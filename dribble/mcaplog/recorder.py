@@ -27,7 +27,7 @@ from typing import Any, Callable, Mapping, Optional
 
 from mcap.writer import CompressionType, Writer
 
-from dribble.errors import DribbleError
+from dribble.errors import DribbleError, RepresentationError
 from dribble.jsonrepr import Representation
 from dribble.mcaplog import FORMAT_NAME, FORMAT_VERSION, foxglove
 from dribble.mcaplog.topics import GROUND_TRUTH_TOPIC, schema_name
@@ -68,6 +68,7 @@ class Recorder:
         self._block = block_when_full
         self._space = threading.Event()
         self.dropped = 0
+        self.unencodable = 0
         self.written = 0
         self.counts: dict[str, int] = {}
         self._channels: dict[str, int] = {}
@@ -165,7 +166,15 @@ class Recorder:
     def _write(self, topic: str, rep: Representation) -> int:
         cls = type(rep)
         t_ns = int(getattr(rep, "t_ns", 0))
-        self._add(topic, schema_name(cls), cls.json_schema, t_ns, rep.to_json().encode())
+        try:
+            data = rep.to_json().encode()
+        except RepresentationError as exc:  # e.g. a NaN motion request: skip it, count it, keep recording
+            self.unencodable += 1
+            if self.unencodable == 1:
+                log.warning("%s: %s on %s cannot be logged (%s); counting such messages", self.path,
+                            cls.__name__, topic, exc)
+            return t_ns
+        self._add(topic, schema_name(cls), cls.json_schema, t_ns, data)
         self._derive_foxglove(topic, rep, t_ns)
         return t_ns
 
@@ -211,11 +220,18 @@ class Recorder:
             return
         self._closing = True
         self._thread.join()
+        try:
+            while self._queue and self._error is None:  # anything a producer added while the writer stopped
+                topic, rep = self._queue.popleft()
+                self._write(topic, rep)
+        except Exception as exc:  # noqa: BLE001 - reported below like any write failure
+            self._error = exc
         self._closed = True
         try:
             if self._error is None:
                 self._writer.add_metadata(FORMAT_NAME + "-end", {
-                    "messages": str(self.written), "dropped": str(self.dropped)})
+                    "messages": str(self.written), "dropped": str(self.dropped),
+                    "unencodable": str(self.unencodable)})
                 self._writer.finish()
         finally:
             self._file.close()

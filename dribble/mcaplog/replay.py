@@ -65,6 +65,8 @@ class ReplayReport:
     log_duration_s: float = 0.0
     wall_s: float = 0.0
     stopped_early: bool = False
+    config_keys_from_defaults: list[str] = field(default_factory=list)
+    cognition_s: float = 0.0          # wall time spent inside cognition.update (the rest is replay's own cost)
 
     @property
     def real_time_factor(self) -> float:
@@ -83,19 +85,27 @@ class ReplayReport:
                 "differences": dict(sorted(self.differences.items())),
                 "examples": [d.__dict__ for d in self.examples], "log_complete": self.log_complete,
                 "log_problem": self.log_problem, "log_duration_s": self.log_duration_s, "wall_s": self.wall_s,
-                "real_time_factor": rtf if rtf != float("inf") else None, "stopped_early": self.stopped_early}
+                "real_time_factor": rtf if rtf != float("inf") else None, "stopped_early": self.stopped_early, "cognition_s": self.cognition_s,
+                "config_keys_from_defaults": list(self.config_keys_from_defaults)}
 
 
 # -- settings and cognition from the log -------------------------------------------------------------------------
 def settings_from_log(path: str | Path, metadata: dict, overlays: Sequence[str | Path] = ()):
-    """The Settings the run was recorded with, with `overlays` (--config files, last wins) on top."""
-    from dribble.settings import Settings
+    """The Settings the run was recorded with, with `overlays` (--config files, last wins) on top. Keys the
+    recorded config lacks (added to the schema after the recording) come from today's defaults.yaml; their
+    dotted names are returned too, so a report can say so. Returns (settings, keys_from_defaults)."""
+    from dribble.configloader import flatten
+    from dribble.settings import CONF_DIR, Settings
     config = metadata.get("config")
     if not isinstance(config, dict):
         raise LogError(f"{path}: the log has no recorded config (metadata 'config'); cannot rebuild the settings")
     layers = [read_layer(p, "given by --config") for p in reversed(list(overlays))]
     layers.append(Layer(f"{path} (recorded config)", config))
-    return build(Settings, merge_layers(layers))
+    defaults = read_layer(CONF_DIR / "defaults.yaml", "defaults: keys missing from the recorded config")
+    layers.append(defaults)
+    merged = merge_layers(layers)
+    from_defaults = [".".join(k) for k, _ in flatten(merged.data) if merged.source_of(k) == defaults.source]
+    return build(Settings, merged), from_defaults
 
 
 def resolve_factory(spec: str, *, trusted: bool) -> Callable:
@@ -167,10 +177,12 @@ def replay(log: str | Path, cognition_factory: Callable, *, settings=None, overl
     """Replay `log` through `cognition_factory(settings)` (settings: given, else rebuilt from the log)."""
     wall0 = time.perf_counter()
     scan = LogScanner(log, topics=("/sensor_frame", "/odometry", MARKER_TOPIC) + PERCEPT_TOPICS + OUTPUT_TOPICS)
+    from_defaults: list[str] = []
     if settings is None:
-        settings = settings_from_log(scan.path, scan.metadata, overlays)
+        settings, from_defaults = settings_from_log(scan.path, scan.metadata, overlays)
     cognition = make_cognition(cognition_factory, settings, policy)
-    report = ReplayReport(log=str(scan.path), cognition=cognition_name or getattr(cognition_factory, "__name__", "?"))
+    report = ReplayReport(log=str(scan.path), cognition=cognition_name or getattr(cognition_factory, "__name__", "?"),
+                          config_keys_from_defaults=from_defaults)
     sensors, odoms = _Recent(_LOOKAHEAD), _Recent(_LOOKAHEAD)
     pending: deque[_Frame] = deque()
     current: Optional[_Frame] = None
@@ -189,7 +201,10 @@ def replay(log: str | Path, cognition_factory: Callable, *, settings=None, overl
                            f"{len(fr.percepts)} (messages dropped while recording?)")
         frame = None if m.sensor_t_ns is None else sensors.items[m.sensor_t_ns].decode()
         odo = None if m.odometry_t_ns is None else odoms.items[m.odometry_t_ns].decode()
-        out = cognition.update(m.t_ns, frame, odo, tuple(p.decode() for p in fr.percepts))
+        percepts = tuple(p.decode() for p in fr.percepts)
+        t0 = time.perf_counter()
+        out = cognition.update(m.t_ns, frame, odo, percepts)
+        report.cognition_s += time.perf_counter() - t0
         produced = {} if out is None else {"/motion_request": out.motion_request, "/ball_model": out.ball_model,
                                            "/behaviour_state": out.behaviour_state}
         report.frames += 1

@@ -108,7 +108,7 @@ def plot_policy(out: Path, combo: str, path: Path) -> bool:
     rho = np.linspace(0.0, 600.0, 601)
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.plot(rho, [policy.vx(r) for r in rho], label="interpolated greedy policy")
-    ax.plot(policy.rho_centres, policy.vx_greedy, "o", label="Q-table greedy actions")
+    ax.plot(policy.rho_centres, policy.vx_greedy, "o", label="Q-table greedy actions (visited states)")
     ax.set_xlabel("rho, robot-ball distance (mm)")
     ax.set_ylabel("vx (mm/s)")
     ax.set_title(f"Learned pushing policy ({combo}, mean Q over runs)")

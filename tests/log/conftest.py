@@ -24,7 +24,7 @@ def record_run(path, *, frames=1200, clock="lockstep", duration_s=None, seed=3, 
     s = loaded.settings
     s = dataclasses.replace(s, loop=dataclasses.replace(s.loop, clock=clock))
     ball = SyntheticBall(seed=seed)
-    rec = Recorder(path, run_metadata(loaded.merged.data, seed=seed, robot="test-robot", cognition=COGNITION,
+    rec = Recorder(path, run_metadata(s, seed=seed, robot="test-robot", cognition=COGNITION,
                                       scene="unit"),
                    block_when_full=clock == "lockstep", target_xy_mm=(3000.0, 0.0))
     loop = Loop(s.loop, MemoryBackend(s), StandEngine.from_settings(s), follow_ball_cognition(s), percepts=ball,

@@ -66,3 +66,5 @@ def test_sigkill_mid_recording_loses_at_most_the_last_second(tmp_path, cli):
     assert r["identical"] and r["frames"] >= 30
     assert not r["log_complete"] and "recovered from a cut recording" in r["log_problem"]
     assert not os.path.samefile(out, log)
+    code, stdout, _ = cli("log", "info", out)
+    assert code == 0 and "recording  cut:" in stdout

@@ -58,3 +58,16 @@ def test_blocking_mode_loses_nothing(tmp_path, monkeypatch):
     rec.close()
     assert rec.dropped == 0
     assert [m.decode().t_ns for m in LogScanner(path)] == list(range(3000))
+
+
+def test_a_nan_message_is_counted_and_recording_goes_on(tmp_path):
+    from dribble.representations import MotionMode, MotionRequest
+    path = tmp_path / "n.mcap"
+    rec = Recorder(path, {}, block_when_full=True)
+    rec.record("/motion_request", MotionRequest(t_ns=0, mode=MotionMode.WALK, vx=float("nan"), vy=0.0, vtheta=0.0))
+    rec.record("/odometry", Odometry(t_ns=1, x=0.0, y=0.0, theta=0.0))
+    rec.close()
+    assert rec.unencodable == 1
+    info = log_info(path)
+    assert info["unencodable"] == 1 and info["topics"]["/odometry"]["count"] == 1
+    assert "/motion_request" not in info["topics"]

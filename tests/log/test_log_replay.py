@@ -55,7 +55,7 @@ def test_what_if_with_another_config_reports_the_differences(recorded, cli, tmp_
     assert code == 1
     assert "first divergence: cognition frame" in err and "/ball_model field 'vx'" in err
     code, out, err = cli("replay", path, "--config", overlay, "--json")
-    assert code == 1
+    assert code == 0  # a what-if report, not a check
     report = json.loads(out)
     assert report["frames"] > 100 and report["divergent_frames"] > 0.9 * report["frames"]
     assert report["differences"]["/ball_model.vx"] > 0
@@ -75,3 +75,15 @@ def test_replay_refuses_a_cognition_factory_outside_the_project(recorded, cli, t
 def test_policy_needs_a_factory_that_takes_one(recorded, cli, tmp_path):
     code, _, err = cli("replay", recorded[0], "--policy", tmp_path / "policy.json")
     assert code == 2 and "takes no policy" in err
+
+
+def test_the_effective_settings_object_is_recorded_and_rebuilt_exactly(tmp_path):
+    import dataclasses
+    from dribble.mcaplog.metadata import run_metadata
+    from dribble.mcaplog.replay import settings_from_log
+    from dribble.settings import load_settings
+    s = load_settings().settings
+    s = dataclasses.replace(s, loop=dataclasses.replace(s.loop, cognition_hz=25.0))  # a change made in code
+    meta = json.loads(json.dumps(run_metadata(s, seed=1, robot="r", cognition="m:f")))
+    rebuilt, from_defaults = settings_from_log(tmp_path / "x.mcap", meta)
+    assert rebuilt == s and from_defaults == []

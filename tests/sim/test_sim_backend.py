@@ -150,3 +150,57 @@ def test_same_seed_same_trajectory_in_process_and_across_processes(settings):
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120,
                          check=True)
     assert out.stdout.strip() == d1
+
+
+def test_gui_without_display_is_one_clear_error(settings, with_pybullet, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    b = PybulletBackend(with_pybullet(settings, gui=True))
+    if sys.platform.startswith("linux"):
+        with pytest.raises(BackendError, match="display"):
+            b.open("lockstep")
+
+
+def test_bench_sim_prints_exactly_one_json_object():
+    import json
+    out = subprocess.run([sys.executable, "-m", "dribble.cli", "bench", "sim", "--json", "--runs", "1",
+                          "--seconds", "0.5"], cwd=ROOT, capture_output=True, text=True, timeout=120, check=True)
+    result = json.loads(out.stdout)
+    assert out.stdout.count("\n") == 1
+    assert {"real_time_factor", "reset_ms", "physics_dt_s"} <= set(result)
+    assert result["physics_dt_s"] == 0.01 and result["real_time_factor"] > 0 and 0 < result["reset_ms"] < 20
+
+
+def test_an_episode_does_not_depend_on_the_episodes_before_it(settings):
+    """reset(scene, seed) gives the same trajectory on a fresh world and on one that ran other episodes first."""
+    import hashlib
+
+    from dribble.representations import MotionMode, MotionRequest
+    from motion import create_engine
+    from sim_backend.walk_trials import walk_settings
+
+    s = walk_settings(settings)
+    scene = Scene(-2000.0, 0.0, 0.0, -1750.0, 30.0)  # ball close: the feet touch it
+
+    def episode(b, seed, frames=200):
+        b.reset(scene, seed)
+        engine = create_engine(s)
+        h = hashlib.sha256()
+        f = b.read(0.1)
+        engine.reset(f.t_ns, f)
+        for _ in range(frames):
+            req = MotionRequest(t_ns=f.t_ns, mode=MotionMode.WALK, vx=100.0, vy=0.0, vtheta=0.2)
+            b.write(engine.update(f.t_ns, f, req).joint_request)
+            f = b.read(0.1)
+            h.update(f.to_json().encode())
+            h.update(b.ground_truth().to_json().encode())
+        return h.hexdigest()
+
+    fresh, used = PybulletBackend(s), PybulletBackend(s)
+    fresh.open("lockstep")
+    used.open("lockstep")
+    try:
+        episode(used, 7, 300)
+        assert episode(fresh, 3) == episode(used, 3)
+    finally:
+        fresh.close()
+        used.close()

@@ -1,4 +1,6 @@
-# The simulated NAO (the pybullet backend). Overrides only what differs from the defaults.
+# The simulated NAO: the pybullet backend walking with the walking engine. Overrides only what differs from the
+# defaults (which describe a robot standing on the in-memory backend).
 backend:
-  memory:
-    seed: 0
+  name: pybullet
+motion:
+  engine: walk

@@ -38,6 +38,7 @@ class SceneResult:
     ball_path: list[tuple[float, float]] = field(default_factory=list)
     wall_s: float = 0.0
     safety_events: int = 0
+    motion_timing: dict = field(default_factory=dict)
 
     def indices(self, t_walk_s: float) -> dict:
         return {"scene": self.scene, "seed": self.seed, "success": self.success, "end_reason": self.reason,
@@ -99,7 +100,8 @@ class SceneRunner:
         return SceneResult(scene=self.scenes.scene_name(name), seed=seed, success=run.reason == "goal",
                            reason=run.reason, time_s=t, faults_pct=100.0 * tr.fault_s / max(t, 1e-9),
                            robot_path=list(tr.robot), ball_path=list(tr.ball), wall_s=time.perf_counter() - w0,
-                           safety_events=len(run.result.safety_events))
+                           safety_events=len(run.result.safety_events),
+                           motion_timing=run.result.motion_timing.as_dict())
 
     def close(self) -> None:
         self.session.close()
@@ -194,3 +196,32 @@ def plot_runs(path, scenes: ScenesFile, results: Sequence[SceneResult], title: s
 
 def result_dict(r: SceneResult) -> dict:
     return {k: v for k, v in asdict(r).items() if k not in ("robot_path", "ball_path")}
+
+
+def make_recorder(path, settings, seed: int, scene: str):
+    """An MCAP recorder for one simulated scene run (metadata for `dribble replay`; never overwrites a file)."""
+    from dribble.mcaplog.metadata import run_metadata
+    from dribble.mcaplog.recorder import Recorder
+    pb = settings.backend.pybullet
+    meta = run_metadata(settings, seed=seed, robot="nao-sim", cognition="behaviour.dribbling_cognition:create_cognition",
+                        calibration=pb.calibration_file, scene=scene, backend="pybullet")
+    return Recorder(path, meta, block_when_full=True, ball_diameter_mm=65.0 if pb.ball == "orange_65mm" else 100.0,
+                    target_xy_mm=(settings.behaviour.target_x_mm, settings.behaviour.target_y_mm))
+
+
+def record_runs(runner: SceneRunner, recorder) -> None:
+    """Send the runner's loop data and the simulator's ground truth to `recorder` (None: stop recording)."""
+    if recorder is None:
+        runner.session.loop.observers = ()
+        return
+    from dribble.mcaplog.recorder import GroundTruthTap
+    runner.session.loop.observers = (recorder, GroundTruthTap(recorder, runner.session.backend.ground_truth))
+
+
+def episode_summary(result: SceneResult, scenes: ScenesFile):
+    """The /episode/result message of a scene run."""
+    from dribble.representations import EpisodeSummary
+    bx, by = result.ball_path[-1]
+    psi = math.hypot(scenes.target_x_mm - bx, scenes.target_y_mm - by)
+    return EpisodeSummary(t_ns=int(round(result.time_s * 1e9)), episode=0, scene=result.scene, outcome=result.reason,
+                          success=result.success, time_s=result.time_s, faults_pct=result.faults_pct, final_psi=psi)

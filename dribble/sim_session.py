@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import threading
 from dataclasses import dataclass
 from typing import Callable, Optional, Sequence
 
@@ -59,6 +60,8 @@ class SimSession:
                          percepts=None, observers=observers)
         self.loop.manage_backend = False
         self.frame_hooks = list(frame_hooks)
+        #: set (e.g. by SIGINT/SIGTERM through dribble.runtime.loop.stop_on_signals) to end the episode early
+        self.stop = threading.Event()
         self._open = False
 
     def open(self) -> None:
@@ -107,6 +110,7 @@ class SimSession:
                 return True
             return False
 
-        result = self.loop.run_lockstep(duration_s=max_s + 1.0, done=done, settle=False)
-        reason = state["reason"] or "timeout"
+        result = self.loop.run_lockstep(duration_s=max_s + 1.0, done=done, stop=self.stop,
+                                        settle=self.stop.is_set())  # interrupted: end in a safe stand
+        reason = "interrupted" if result.stopped_by == "signal" else (state["reason"] or "timeout")
         return EpisodeRun(reason, result, state["gt"], state["fell"])

@@ -36,6 +36,7 @@ class ValidateSpec:
     scenario: str = "Default"
     config: tuple[str, ...] = ()
     scenes_file: str | None = None
+    record: bool = False
 
     def scene_file(self):
         from behaviour.scenes import SCENES_FILE, load_scenes
@@ -52,12 +53,29 @@ def run_path(out: Path, scene: str, seed: int) -> Path:
 
 def _worker_run(args) -> dict:
     spec, scene, seed = args
-    from dribble.scene_run import SceneRunner, result_dict
+    from dribble.scene_run import SceneRunner, episode_summary, make_recorder, record_runs, result_dict
     from dribble.sim_session import simulation_settings
     if "runner" not in _WORKER:
         settings = simulation_settings(spec.load().settings)
+        _WORKER["settings"] = settings
         _WORKER["runner"] = SceneRunner(settings, spec.scene_file())
-    r = _WORKER["runner"].run(scene, seed)
+    runner = _WORKER["runner"]
+    recorder = None
+    if spec.record:
+        logs = Path(spec.out) / "logs"
+        logs.mkdir(parents=True, exist_ok=True)
+        name = spec.scene_file().scene_name(scene)
+        recorder = make_recorder(logs / f"{name}-{seed:06d}.mcap", _WORKER["settings"], seed, name)
+        record_runs(runner, recorder)
+    try:
+        r = runner.run(scene, seed)
+        if recorder is not None:
+            from dribble.mcaplog.topics import EPISODE_TOPIC
+            recorder.record(EPISODE_TOPIC, episode_summary(r, spec.scene_file()))
+    finally:
+        if recorder is not None:
+            record_runs(runner, None)
+            recorder.close()
     data = {**result_dict(r), "robot_path": r.robot_path, "ball_path": r.ball_path}
     path = run_path(Path(spec.out), r.scene, seed)
     tmp = path.with_suffix(".partial")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -32,8 +33,10 @@ def register(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     from behaviour.scenes import load_scenes
     from dribble.run_folder import new_run_folder, write_provenance
-    from dribble.scene_run import SceneRunner, measure_t_walk, plot_runs, result_dict
+    from dribble.scene_run import (SceneRunner, episode_summary, make_recorder, measure_t_walk, plot_runs,
+                                   record_runs, result_dict)
     from dribble.mcaplog.topics import EPISODE_TOPIC
+    from dribble.runtime.loop import stop_on_signals
     from dribble.sim_session import simulation_settings
 
     loaded = load_from_args(args)
@@ -49,21 +52,22 @@ def run(args: argparse.Namespace) -> int:
     write_provenance(folder, loaded, args.seed, {"scene": name, "scene_spec": spec.__dict__})
     w0 = time.perf_counter()
     t_walk = measure_t_walk(loaded.settings, scenes, name, seed=args.seed)
-    observers, recorder = [], None
+    recorder = None
     runner = None
     try:
         runner = SceneRunner(settings, scenes)
         if not args.no_record:
-            recorder = _recorder(folder / "log.mcap", loaded, settings, args.seed, name)
-            from dribble.mcaplog.recorder import GroundTruthTap
-            observers = [recorder, GroundTruthTap(recorder, runner.session.backend.ground_truth)]
-            runner.session.loop.observers = tuple(observers)
+            recorder = make_recorder(folder / "log.mcap", settings, args.seed, name)
+            record_runs(runner, recorder)
         if video is not None:
             backend = runner.session.backend
             runner.session.frame_hooks.append(lambda gt: video.on_frame(backend))
-        result = runner.run(name, args.seed)
+        with stop_on_signals(runner.session.stop):   # Ctrl-C / SIGTERM: end the run in a safe stand
+            result = runner.run(name, args.seed)
+        if result.reason == "interrupted":
+            print("dribble demo: interrupted; the run folder keeps what was recorded", file=sys.stderr)
         if recorder is not None:
-            recorder.record(EPISODE_TOPIC, _summary(result, scenes))
+            recorder.record(EPISODE_TOPIC, episode_summary(result, scenes))
     finally:
         if runner is not None:
             runner.close()
@@ -78,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     wall = time.perf_counter() - w0
     out = {**indices, "run_dir": str(folder), "wall_s": wall, "real_time_factor": (result.time_s + t_walk) / wall,
            "log": None if recorder is None else str(folder / "log.mcap"), "plot": str(folder / "trajectory.png"),
-           "video": None if video is None else str(args.video)}
+           "video": None if video is None else str(args.video), "motion_timing": result.motion_timing}
     (folder / "result.json").write_text(json.dumps({**out, "run": result_dict(result)}, indent=1))
     if args.json:
         print_json(out)
@@ -88,25 +92,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"  walk time t_walk     {t_walk:7.1f} s  (same path without the ball, max speed)")
         print(f"  time increased       {indices['time_increased_pct']:7.1f} %")
         print(f"  faults (rho > 500)   {result.faults_pct:7.1f} % of the time")
+        t = result.motion_timing
         print(f"  wall time            {wall:7.1f} s")
+        print(f"  motion frame compute p50 {t['p50_us']:.0f} us, p99 {t['p99_us']:.0f} us, max {t['max_us']:.0f} us, "
+              f"{t['deadline_misses']} deadline misses")
         print(f"  run folder           {folder}")
+    if result.reason == "interrupted":
+        return 130
     return 0 if result.success else 1
-
-
-def _recorder(path: Path, loaded, settings, seed: int, scene: str):
-    from dribble.mcaplog.metadata import run_metadata
-    from dribble.mcaplog.recorder import Recorder
-    pb = settings.backend.pybullet
-    meta = run_metadata(settings, seed=seed, robot="nao-sim",
-                        cognition="behaviour.dribbling_cognition:create_cognition",
-                        calibration=pb.calibration_file, scene=scene, backend="pybullet")
-    return Recorder(path, meta, block_when_full=True, ball_diameter_mm=65.0 if pb.ball == "orange_65mm" else 100.0,
-                    target_xy_mm=(settings.behaviour.target_x_mm, settings.behaviour.target_y_mm))
-
-
-def _summary(result, scenes):
-    from dribble.representations import EpisodeSummary
-    bx, by = result.ball_path[-1]
-    psi = ((scenes.target_x_mm - bx) ** 2 + (scenes.target_y_mm - by) ** 2) ** 0.5
-    return EpisodeSummary(t_ns=int(round(result.time_s * 1e9)), episode=0, scene=result.scene, outcome=result.reason,
-                          success=result.success, time_s=result.time_s, faults_pct=result.faults_pct, final_psi=psi)

@@ -28,6 +28,7 @@ def register(sub) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", type=Path, metavar="DIR", help="output folder (default runs/validate/<profile>)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--record", action="store_true", help="write an MCAP log of every run to OUT/logs/")
     add_config_arguments(p)
     add_json_argument(p)
     p.set_defaults(handler=run)
@@ -42,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     spec = ValidateSpec(scenes=tuple(s.strip() for s in args.scenes.split(",") if s.strip()), runs=args.runs,
                         seed=args.seed, out=str(out), profile_overlays=overlays, robot=args.robot,
                         location=args.location, scenario=args.scenario, config=tuple(args.config),
-                        scenes_file=str(args.scenes_file) if args.scenes_file else None)
+                        scenes_file=str(args.scenes_file) if args.scenes_file else None, record=args.record)
     try:
         table = validate(spec, args.workers, progress=not args.json)
     except KeyboardInterrupt:

@@ -8,13 +8,15 @@ the reference is safe.
 from __future__ import annotations
 
 import threading
-from typing import Generic, NamedTuple, Optional, TypeVar
+from typing import Any, Generic, NamedTuple, Optional, TypeVar
 
 T = TypeVar("T")
 
 
-class Stamped(NamedTuple, Generic[T]):
-    value: Optional[T]
+class Stamped(NamedTuple):
+    """A buffer read (a plain NamedTuple: generic NamedTuples need Python 3.11)."""
+
+    value: Any                # the latest value (None before the first put)
     stamp_ns: Optional[int]   # clock time at which the value was published
     seq: int                  # number of values published so far
 
@@ -34,6 +36,6 @@ class LatestValue(Generic[T]):
             self._stamp = stamp_ns
             self._seq += 1
 
-    def get(self) -> Stamped[T]:
+    def get(self) -> Stamped:
         with self._lock:
             return Stamped(self._value, self._stamp, self._seq)

@@ -102,9 +102,12 @@ class DribblingCognition:
 
 
 def create_cognition(settings, push: Optional[PushController] = None,
-                     policy: Optional[str] = None) -> DribblingCognition:
+                     policy: Optional[str] = None):
     """The dribbling cognition from the whole Settings (sections `behaviour` and `dribbling`); `policy` names
     another pushing policy file than `dribbling.policy` (what-if replays)."""
+    if settings.compensation.calibration_file:  # a thin wrapper (dribble/calibrate/compensation.py)
+        from dribble.calibrate.compensation import compensated_cognition
+        return compensated_cognition(settings, lambda s: create_cognition(s, push, policy))
     dribbling = settings.dribbling
     if policy is not None:
         import dataclasses

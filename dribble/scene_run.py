@@ -149,7 +149,11 @@ def measure_t_walk(settings, scenes: ScenesFile, name: str, seed: int = 0) -> fl
     goal = (scenes.target_x_mm, scenes.target_y_mm)
     walker = WaypointWalker(pose, [(spec.ball_x_mm, spec.ball_y_mm), goal], lim.vx_max_mm_s,
                             math.radians(lim.vtheta_max_deg_s))
-    session = SimSession(settings, walker)
+    cognition = walker
+    if settings.compensation.calibration_file:  # the compensating robot walks the path (dribble/calibrate)
+        from dribble.calibrate.compensation import compensating
+        cognition = compensating(settings, walker)
+    session = SimSession(settings, cognition)
     holder["session"] = session
     no_ball = SceneSpec(robot_x_mm=spec.robot_x_mm, robot_y_mm=spec.robot_y_mm,
                         robot_theta_deg=spec.robot_theta_deg, ball_x_mm=0.0, ball_y_mm=scenes.field.half_width_mm

@@ -20,7 +20,10 @@ from typing import Literal, Sequence
 from dribble.configloader import Layer, Merged, build, merge_layers, param, read_layer
 from dribble.errors import ConfigError
 from behaviour.dribbling_settings import DribblingSettings
+from dribble.calibrate.compensation import CompensationSettings
 from behaviour.settings import BehaviourSettings
+from hal.can_settings import CanSettings
+from hal.lola_settings import LolaSettings, PerceptSocketSettings
 from motion.walk_params import WalkingSettings
 from sim_backend.reality_gap import RealityGapSettings
 from sim_backend.settings import PybulletSettings
@@ -62,6 +65,9 @@ class BackendSettings:
     name: str = param(doc="registry name: memory, pybullet, lola, can")
     memory: MemoryBackendSettings
     pybullet: PybulletSettings
+    lola: LolaSettings
+    can: CanSettings
+    percept_socket: PerceptSocketSettings
 
 
 @dataclass(frozen=True)
@@ -90,6 +96,7 @@ class Settings:
     behaviour: BehaviourSettings
     dribbling: DribblingSettings
     sim_gap: RealityGapSettings
+    compensation: CompensationSettings
 
 
 @dataclass(frozen=True)

@@ -194,7 +194,7 @@ def write_outputs(spec: ValidateSpec, table: dict, profile: str, command: str) -
 
 
 def resolve_profile(profile: str) -> tuple[str, tuple[str, ...]]:
-    """'sim' (no overlay), 'robot-like' (calibration/robot_like.yaml) or any overlay file."""
+    """'sim' (no overlay), 'robot-like' (calibration/robot_like.yaml), any overlay file or a robot calibration."""
     from calibration import CALIBRATION_DIR
     if profile == "sim":
         return "sim", ()
@@ -204,6 +204,10 @@ def resolve_profile(profile: str) -> tuple[str, tuple[str, ...]]:
     if not p.is_file():
         raise DribbleError(f"--profile {profile}: expected sim, robot-like or a calibration overlay file "
                            "(file not found)")
+    from dribble.calibrate.schema import is_calibration_file
+    if is_calibration_file(p):  # a robot calibration: the simulator plays it (dribble/calibrate/play.py)
+        from dribble.calibrate.play import profile_overlay
+        return p.stem, (str(profile_overlay(p)),)
     return p.stem, (str(p),)
 
 

@@ -18,6 +18,7 @@ import abc
 from typing import Literal, Protocol, Sequence, Union
 
 from dribble.representations import BallPercept, GroundTruth, JointRequest, RobotPose, SensorFrame
+from motion.nao_model import JOINT_NAMES
 
 ClockMode = Literal["lockstep", "realtime"]
 Percept = Union[BallPercept, RobotPose]
@@ -42,9 +43,9 @@ class Backend(abc.ABC):
         """Motion frame rate of this backend (100 Hz simulated, 83 Hz LoLA)."""
 
     @property
-    @abc.abstractmethod
     def joint_order(self) -> tuple[str, ...]:
-        """Names of the joints in the order of every joint array read or written."""
+        """Names of the joints in the order of every joint array read or written (default: NAO V6 LoLA order)."""
+        return JOINT_NAMES
 
     @property
     def supported_modes(self) -> tuple[ClockMode, ...]:

@@ -13,4 +13,5 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
     "motion": ("motion.bench", "walking engine + inverse kinematics cost per motion frame (mixed requests)"),
     "train": ("dribble.bench.train", "ball-pushing training speed: kinematic episodes/min, pybullet episode wall time"),
     "demo": ("dribble.bench.demo", "wall time and real-time factor of a `dribble demo` run"),
+    "lola": ("dribble.bench.lola", "LoLA backend vs. fake-lola at 83 Hz, other core loaded: frame time p99, missed frames"),
 }

@@ -23,6 +23,10 @@ COMMAND_MODULES: tuple[str, ...] = (
     "dribble.cli.tune_flc_cmd",
     "dribble.cli.train_cmd",
     "dribble.cli.validate_cmd",
+    "dribble.cli.run_cmd",
+    "dribble.cli.fake_lola_cmd",
+    "dribble.cli.bundle_cmd",
+    "dribble.cli.calibrate_cmd",
 )
 
 

@@ -38,6 +38,44 @@ backend:
       ball_y_mm: 0.0
       randomise_xy_mm: 0.0
       randomise_theta_deg: 0.0
+  lola:                      # NAO V6 LoLA client (hal/lola_backend.py; protocol facts in nao-facts.md section 2)
+    socket_path: /tmp/robocup
+    rate_hz: 83.333            # one frame per 12 ms
+    max_frame_bytes: 2048      # LoLA's sensor frame is 896 B
+    frame_gap_ms: 3.0          # partial frame + this much silence = truncated frame
+    connect_timeout_ms: 5000.0
+    reconnect_initial_ms: 50.0
+    reconnect_max_ms: 2000.0
+    silence_reconnect_ms: 1000.0
+    fsr_rear_order: left_right # unresolved: nao_lola left_right, Webots emulator right_left
+    battery_charge_index: 0    # B-Human ordering (nao_lola swaps current and status)
+    battery_status_index: 1
+    battery_current_index: 2
+    battery_temperature_index: 3
+    accelerometer_sign: [-1.0, -1.0, -1.0]   # as B-Human; upright robot must read +9807 mm/s^2 on z
+    gyroscope_sign: [1.0, 1.0, 1.0]
+    safety:
+      fall_angle_deg: 45.0
+      upright_angle_deg: 20.0
+      recover_ms: 1000.0
+      fall_stiffness: 0.1
+      critical_temperature_c: 75.0
+      temperature_hysteresis_c: 5.0
+      hot_joint_stiffness: 0.3
+      battery_low: 0.1
+  percept_socket:            # perception -> this process: one JSON object per Unix datagram (hal/percept_socket.py)
+    socket_path: /tmp/dribble-percepts
+    max_datagram_bytes: 4096
+    max_age_ms: 500.0
+    max_future_ms: 50.0
+    max_per_poll: 64
+  can:                       # joint controllers on a CAN bus (hal/can_backend.py; frames hal/nao_joints.dbc, v1)
+    interface: socketcan       # python-can interface: socketcan on hardware, virtual in tests
+    channel: can0
+    bitrate: 1000000           # 43 frames per cycle: ~47 % bus load at 100 Hz (57 % worst-case stuffing)
+    rate_hz: 100.0
+    feedback_timeout_ms: 8.0   # incomplete feedback after this long -> timeout -> safe stand
+    max_error_frames: 3        # per cycle; a bus-off error frame fails at once
 
 motion:
   engine: stand              # stand | walk
@@ -143,3 +181,6 @@ sim_gap:                     # the simulator playing a physical robot (sim_backe
   enabled: false
   walk_speed_scale: [1.0, 1.0, 1.0]
   request_latency_ms: 0.0
+
+compensation:                # the behaviour compensating a robot calibration (dribble/calibrate/compensation.py)
+  calibration_file: ""       # calibration/<name>.yaml; "" = no compensation

@@ -1,0 +1,103 @@
+"""The behaviour compensating a robot calibration (section `compensation`).
+
+Two thin adjustments, no behaviour module changed:
+- a settings transformation (`compensated_settings`): foot selector shift and hysteresis offsets, and the ball
+  filter's rolling deceleration scaled by calibrated / reference deceleration;
+- a cognition wrapper (`CompensatingCognition`): the walk request leaving the cognition is corrected so the robot
+  achieves what the behaviour asked for — v_request = (g·v − bias) / scale per axis, with g the FLC gain
+  adjustment for vy and vθ — then clipped to the behaviour's walk limits.
+Request latency and percept noise are not compensated here (the calibration still records them).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from dribble.calibrate.schema import RobotCalibration, load_robot_calibration
+from dribble.configloader import param
+from dribble.representations import MotionMode, MotionRequest
+from dribble.runtime.tasks import CognitionOutput
+
+
+@dataclass(frozen=True)
+class CompensationSettings:
+    calibration_file: str = param(doc="robot calibration the behaviour compensates ('' = none)")
+
+
+def compensated_settings(settings, cal: RobotCalibration):
+    """`settings` with the behaviour's foot selector and ball filter adjusted to `cal` (compensation off)."""
+    b = settings.behaviour
+    fs = b.foot_selector
+    fs = dataclasses.replace(fs, shift_mm=max(0.0, fs.shift_mm + cal.foot_selector.shift_offset_mm),
+                             hysteresis_deg=max(0.0, fs.hysteresis_deg + cal.foot_selector.hysteresis_offset_deg))
+    from sim_backend.calibration import load_calibration
+    reference = load_calibration(cal.reference).world.orange_65mm.target_deceleration_m_s2
+    bf = dataclasses.replace(b.ball_filter, rolling_friction_mm_s2=b.ball_filter.rolling_friction_mm_s2
+                             * cal.ball.deceleration_m_s2 / reference)
+    return dataclasses.replace(settings, behaviour=dataclasses.replace(b, foot_selector=fs, ball_filter=bf),
+                               compensation=CompensationSettings(calibration_file=""))
+
+
+def compensate_request(req: MotionRequest, cal: RobotCalibration, limits) -> MotionRequest:
+    """The request that makes the calibrated robot achieve `req` (stand requests pass unchanged)."""
+    if req.mode != MotionMode.WALK:
+        return req
+    w, g = cal.walk, cal.flc
+    sx, sy, st = w.speed_scale
+    vx = (req.vx - w.speed_bias_x_mm_s) / sx
+    vy = (req.vy * g.vy_gain_scale - w.speed_bias_y_mm_s) / sy
+    vt = (req.vtheta * g.vtheta_gain_scale - math.radians(w.speed_bias_theta_deg_s)) / st
+    vt_max = math.radians(limits.vtheta_max_deg_s)
+    return dataclasses.replace(req, vx=min(vx, limits.vx_max_mm_s / sx),
+                               vy=max(-limits.vy_max_mm_s / sy, min(limits.vy_max_mm_s / sy, vy)),
+                               vtheta=max(-vt_max / st, min(vt_max / st, vt)))
+
+
+class CompensatingCognition:
+    """Wraps a cognition; corrects the walk request of each output for the calibrated robot."""
+
+    def __init__(self, inner, cal: RobotCalibration, limits):
+        self.inner = inner
+        self.cal = cal
+        self.limits = limits
+
+    def reset(self) -> None:
+        reset = getattr(self.inner, "reset", None)
+        if callable(reset):
+            reset()
+
+    def update(self, t_ns, frame, odometry, percepts) -> CognitionOutput | None:
+        out = self.inner.update(t_ns, frame, odometry, percepts)
+        if out is None:
+            return None
+        return dataclasses.replace(out, motion_request=compensate_request(out.motion_request, self.cal,
+                                                                          self.limits))
+
+    def __getattr__(self, name):  # the wrapped cognition's state (mode, filters ...) stays visible
+        if name == "inner":
+            raise AttributeError(name)
+        return getattr(self.inner, name)
+
+
+def configured_calibration(settings) -> RobotCalibration:
+    """The calibration named by `compensation.calibration_file` (relative: to the working directory, else to the
+    project root)."""
+    from dribble.calibrate.play import PROJECT_ROOT
+    path = Path(settings.compensation.calibration_file)
+    if not path.is_absolute() and not path.is_file():
+        path = PROJECT_ROOT / path
+    return load_robot_calibration(path)
+
+
+def compensated_cognition(settings, make_cognition):
+    """`make_cognition(settings)` built from the compensated settings, wrapped to correct its requests."""
+    cal = configured_calibration(settings)
+    return CompensatingCognition(make_cognition(compensated_settings(settings, cal)), cal, settings.behaviour.limits)
+
+
+def compensating(settings, cognition):
+    """Any cognition (e.g. the t_walk measurement walker) with its requests corrected for the configured robot."""
+    return CompensatingCognition(cognition, configured_calibration(settings), settings.behaviour.limits)

@@ -50,7 +50,14 @@ class SensorFrame(Representation):
         _check_len("SensorFrame", "fsr", self.fsr, 8)
 
     def non_finite_fields(self) -> list[str]:
-        """Names of fields holding NaN or inf (a corrupt reading the HAL boundary must not pass on)."""
+        """Names of fields holding NaN or inf (a corrupt reading the HAL boundary must not pass on).
+
+        Runs every motion frame: one C-level sum per field first (NaN and inf propagate through a sum, so a finite
+        sum means a clean field); only a frame that fails it is scanned value by value."""
+        if math.isfinite(sum(self.joint_angles) + sum(self.joint_currents) + sum(self.joint_temperatures)
+                         + sum(self.gyroscope) + sum(self.accelerometer) + sum(self.torso_angles) + sum(self.fsr)
+                         + self.battery_charge):
+            return []
         bad = []
         for name in ("joint_angles", "joint_currents", "joint_temperatures", "gyroscope", "accelerometer",
                      "torso_angles", "fsr"):

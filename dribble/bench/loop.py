@@ -52,16 +52,8 @@ def measure_once(frames: int) -> dict:
     loop = Loop(s.loop, MemoryBackend(s), _HoldEngine(), _ConstantCognition())
     result = loop.run(frames=frames)
     t = result.motion_timing
-    return {"p50_us": t.period_p50_us, "p99_us": _period_p99(loop), "max_us": t.period_max_us,
+    return {"p50_us": t.period_p50_us, "p99_us": t.period_p99_us, "max_us": t.period_max_us,
             "cognition_frames": result.cognition_frames, "motion_frames": result.motion_frames}
-
-
-def _period_p99(loop: Loop) -> float:
-    import numpy as np
-    timer = loop.motion_timer
-    n = min(timer.frames, timer._window)
-    periods = timer._period[1:n] / 1e3  # the first frame has no predecessor
-    return float(np.percentile(periods, 99))
 
 
 def run(args: argparse.Namespace) -> dict:

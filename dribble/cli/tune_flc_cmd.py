@@ -9,15 +9,13 @@ from __future__ import annotations
 import argparse
 import hashlib
 import math
-import subprocess
 import sys
 from dataclasses import replace
 from pathlib import Path
 
 from dribble.cli.common import add_config_arguments, add_json_argument, load_from_args, print_json
 from dribble.errors import ConfigError, DribbleError
-
-REPO_ROOT = Path(__file__).resolve().parents[2]
+from dribble.provenance import REPO_ROOT, git_revision
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -59,11 +57,7 @@ def code_version() -> str:
         version = metadata.version("nao-dribble")
     except metadata.PackageNotFoundError:
         version = "unknown"
-    try:
-        rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO_ROOT, capture_output=True,
-                             text=True, timeout=10).stdout.strip() or "none"
-    except (OSError, subprocess.SubprocessError):
-        rev = "none"
+    rev = git_revision()
     h = hashlib.sha256()
     base = REPO_ROOT / "behaviour"
     for f in sorted(list(base.glob("*.py")) + list(base.glob("*.yaml")) + list((base / "flc").glob("*_gain*.yaml"))):

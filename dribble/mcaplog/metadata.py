@@ -4,23 +4,18 @@ from __future__ import annotations
 
 import dataclasses
 import enum
-import subprocess
 from importlib import metadata as importlib_metadata
 from pathlib import Path, PurePath
 from typing import Any, Mapping, Optional
 
-_REPO = Path(__file__).resolve().parents[2]
+from dribble.provenance import git_revision
 
 
 def code_version() -> str:
     """`git describe --always --dirty` of the checkout if there is one, else the installed package version."""
-    try:
-        out = subprocess.run(["git", "describe", "--always", "--dirty", "--tags"], cwd=_REPO, capture_output=True,
-                             text=True, timeout=5, check=False)
-        if out.returncode == 0 and out.stdout.strip():
-            return "git:" + out.stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        pass
+    rev = git_revision()
+    if rev != "none":
+        return "git:" + rev
     try:
         return "package:" + importlib_metadata.version("nao-dribble")
     except importlib_metadata.PackageNotFoundError:

@@ -16,6 +16,7 @@ class TimingStats:
     deadline_misses: int
     late_frames: int
     period_p50_us: float
+    period_p99_us: float
     period_max_us: float
 
     def as_dict(self) -> dict:
@@ -53,12 +54,18 @@ class FrameTimer:
         return self._n
 
     def stats(self) -> TimingStats:
+        """Compute statistics over the window; period statistics over the frames that had a predecessor (the
+        first frame of a run records period 0)."""
         n = min(self._n, self._window)
         if n == 0:
-            return TimingStats(0, 0.0, 0.0, 0.0, 0, 0, 0.0, 0.0)
+            return TimingStats(0, 0.0, 0.0, 0.0, 0, 0, 0.0, 0.0, 0.0)
         c = self._compute[:n] / 1e3
-        p = self._period[:n] / 1e3
+        p = self._period[:n]
+        p = p[p > 0] / 1e3
+        if p.size == 0:
+            p = np.zeros(1)
         return TimingStats(
             frames=self._n, p50_us=float(np.percentile(c, 50)), p99_us=float(np.percentile(c, 99)),
             max_us=float(c.max()), deadline_misses=self.deadline_misses, late_frames=self.late_frames,
-            period_p50_us=float(np.percentile(p, 50)), period_max_us=float(p.max()))
+            period_p50_us=float(np.percentile(p, 50)), period_p99_us=float(np.percentile(p, 99)),
+            period_max_us=float(p.max()))

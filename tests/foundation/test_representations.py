@@ -111,3 +111,13 @@ def test_representations_are_immutable():
     r = examples()[2]
     with pytest.raises(Exception):
         r.vx = 3.0  # type: ignore[misc]
+
+
+def test_non_finite_fields_names_each_bad_field_and_passes_huge_finite_values():
+    import dataclasses
+    good = examples()[0]
+    assert good.non_finite_fields() == []
+    bad = dataclasses.replace(good, fsr=(1.0,) * 7 + (float("inf"),), battery_charge=float("nan"))
+    assert bad.non_finite_fields() == ["fsr", "battery_charge"]
+    huge = dataclasses.replace(good, joint_currents=(1e308,) * 25)   # the sums overflow; the values are finite
+    assert huge.non_finite_fields() == []

@@ -48,6 +48,8 @@ class AlignmentBehaviour:
         return AlignmentOutput(self.controller.command(gv), g, gv, choice.foot, choice.virtual_ball)
 
     def step(self, ball: BallModel, pose: RobotPose) -> AlignmentOutput:
-        """One decision from the world model (target = the configured goal centre, field frame)."""
-        tx, ty = field_to_robot(self.settings.target_x_mm, self.settings.target_y_mm, pose.x, pose.y, pose.theta)
+        """One decision from the world model. The aim point is the configured goal centre moved `aim_depth_mm`
+        behind the goal line (field frame), so near the line φ does not swing with millimetres of ball position."""
+        aim_x = self.settings.target_x_mm + self.settings.aim_depth_mm
+        tx, ty = field_to_robot(aim_x, self.settings.target_y_mm, pose.x, pose.y, pose.theta)
         return self.step_robot_frame(ball.x, ball.y, tx, ty)

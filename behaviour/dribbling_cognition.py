@@ -15,6 +15,7 @@ from behaviour.alignment import AlignmentBehaviour
 from behaviour.ball_filter import BallFilter
 from behaviour.dribbling_settings import DribblingSettings
 from behaviour.head_control import HeadControl
+from behaviour.latency_prediction import LatencyPredictor
 from behaviour.pose_filter import PoseFilter
 from behaviour.push_control import PushController, load_policy_controller
 from behaviour.pushing_zone import PushingZone
@@ -36,6 +37,8 @@ class DribblingCognition:
         self.alignment = AlignmentBehaviour(behaviour)
         self.zone = PushingZone(dribbling.zone)
         self.push = push if push is not None else load_policy_controller(dribbling.policy)
+        self.lookahead = LatencyPredictor(behaviour.latency_lookahead_ms,
+                                          behaviour.ball_filter.rolling_friction_mm_s2)
         self.vx_now = 0.0
         self.last_gamma = 0.0
         self.lost_since_ns: Optional[int] = None
@@ -48,6 +51,7 @@ class DribblingCognition:
         self.alignment.reset()
         self.zone.reset()
         self.push.reset()
+        self.lookahead.reset()
         self.vx_now = 0.0
         self.last_gamma = 0.0
         self.lost_since_ns = None
@@ -55,6 +59,11 @@ class DribblingCognition:
 
     def update(self, t_ns: int, frame: Optional[SensorFrame], odometry: Optional[Odometry],
                percepts: Sequence[object]) -> CognitionOutput:
+        out = self._decide(t_ns, odometry, percepts)
+        self.lookahead.record(out.motion_request)
+        return out
+
+    def _decide(self, t_ns: int, odometry: Optional[Odometry], percepts: Sequence[object]) -> CognitionOutput:
         odo = odometry if odometry is not None else Odometry(t_ns=t_ns, x=0.0, y=0.0, theta=0.0)
         balls = [p for p in percepts if isinstance(p, BallPercept)]
         poses = [p for p in percepts if isinstance(p, RobotPose)]
@@ -64,14 +73,15 @@ class DribblingCognition:
         if not ball.valid or pose is None:
             return self._search(t_ns, ball, head_yaw, head_pitch)
         self.lost_since_ns = None
-        out = self.alignment.step(ball, pose)
+        ahead_ball, ahead_pose = self.lookahead.predict(t_ns, ball, pose)  # identity unless a latency is set
+        out = self.alignment.step(ahead_ball, ahead_pose)
         self.last_gamma = out.ball.gamma
         cmd = out.command
         rl_state = rl_action = -1
         pushing = self.d.mode == "push_only" or self.zone.update(out.virtual)
         vx = cmd.vx
         if pushing:
-            obs = Observation(rho=out.ball.rho, vb=ball.vx, vx=self.vx_now)
+            obs = Observation(rho=out.ball.rho, vb=ahead_ball.vx, vx=self.vx_now)
             decision = self.push.decide(t_ns, obs)
             vx, rl_state, rl_action = decision.vx, decision.rl_state, decision.rl_action
         self.vx_now = vx

@@ -93,9 +93,15 @@ class BehaviourSettings:
                                     "'none' = the rule bases' own (untuned) values")
     target_x_mm: float = param(unit="mm", doc="target: centre of the opponent goal, field frame")
     target_y_mm: float = param(unit="mm")
+    aim_depth_mm: float = param(lo=0.0, hi=5000.0, unit="mm",
+                                doc="the dribbling engine aims this far behind the target (+x, into the goal), so "
+                                    "the ball-target direction stays defined when the ball reaches the goal line")
     limits: WalkLimits
     linear: LinearGains
     foot_selector: FootSelectorSettings
     ball_filter: BallFilterSettings
     pose_filter: PoseFilterSettings
     head: HeadControlSettings
+    latency_lookahead_ms: float = param(lo=0.0, hi=1000.0, unit="ms",
+                                        doc="act on the world this far ahead (extra walk request latency of a "
+                                            "calibrated robot; behaviour/latency_prediction.py); 0 = off")

@@ -1,12 +1,15 @@
 """The behaviour compensating a robot calibration (section `compensation`).
 
-Two thin adjustments, no behaviour module changed:
-- a settings transformation (`compensated_settings`): foot selector shift and hysteresis offsets, and the ball
-  filter's rolling deceleration scaled by calibrated / reference deceleration;
+Two thin adjustments:
+- a settings transformation (`compensated_settings`): foot selector shift and hysteresis offsets, the ball
+  filter's rolling deceleration scaled by calibrated / reference deceleration, and the request latency looked
+  ahead by the behaviour (`behaviour.latency_lookahead_ms`, behaviour/latency_prediction.py);
 - a cognition wrapper (`CompensatingCognition`): the walk request leaving the cognition is corrected so the robot
   achieves what the behaviour asked for — v_request = (g·v − bias) / scale per axis, with g the FLC gain
   adjustment for vy and vθ — then clipped to the behaviour's walk limits.
-Request latency and percept noise are not compensated here (the calibration still records them).
+Percept noise is not compensated: the ball filter weighs each percept by the uncertainty it reports
+(`BallPercept.distance_std`), and the simulator playing a calibration reports its scaled noise. A vision module
+that under-reports its noise would need `percept.ball_noise_scale` applied there; that is not built.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from dribble.runtime.tasks import CognitionOutput
 @dataclass(frozen=True)
 class CompensationSettings:
     calibration_file: str = param(doc="robot calibration the behaviour compensates ('' = none)")
+    latency_lookahead: bool = param(doc="look ahead over the calibration's walk request latency")
 
 
 def compensated_settings(settings, cal: RobotCalibration):
@@ -37,8 +41,11 @@ def compensated_settings(settings, cal: RobotCalibration):
     reference = load_calibration(cal.reference).world.orange_65mm.target_deceleration_m_s2
     bf = dataclasses.replace(b.ball_filter, rolling_friction_mm_s2=b.ball_filter.rolling_friction_mm_s2
                              * cal.ball.deceleration_m_s2 / reference)
-    return dataclasses.replace(settings, behaviour=dataclasses.replace(b, foot_selector=fs, ball_filter=bf),
-                               compensation=CompensationSettings(calibration_file=""))
+    lookahead = b.latency_lookahead_ms + (cal.walk.request_latency_ms if settings.compensation.latency_lookahead
+                                          else 0.0)
+    return dataclasses.replace(settings, behaviour=dataclasses.replace(b, foot_selector=fs, ball_filter=bf,
+                                                                       latency_lookahead_ms=lookahead),
+                               compensation=dataclasses.replace(settings.compensation, calibration_file=""))
 
 
 def compensate_request(req: MotionRequest, cal: RobotCalibration, limits) -> MotionRequest:

@@ -125,6 +125,7 @@ behaviour:                   # the dribbling behaviour (behaviour/settings.py)
   flc_parameters: tuned.yaml # in behaviour/flc/ (written by `dribble tune-flc`); none = untuned rule-base values
   target_x_mm: 3000.0        # centre of the opponent goal, field frame (6 x 4 m field of the paper, §7)
   target_y_mm: 0.0
+  aim_depth_mm: 500.0        # aim point this far behind the goal centre: at the line the direction stays defined
   limits:                    # controller output saturation (paper-reconstruction.md §2 [MED])
     vx_min_mm_s: 0.0         # V_offset (RECON)
     vx_max_mm_s: 100.0
@@ -162,6 +163,7 @@ behaviour:                   # the dribbling behaviour (behaviour/settings.py)
     sweep_amplitude_deg: 90.0
     sweep_period_s: 4.0
     sweep_pitch_deg: 15.0
+  latency_lookahead_ms: 0.0  # extra walk request latency looked ahead (set by compensation); 0 = off
 
 dribbling:                   # the dribbling engine (behaviour/dribbling_settings.py)
   mode: full                 # full: FLC alignment + RL pushing | push_only: the 1-D training task (Fig. 1b)
@@ -184,3 +186,4 @@ sim_gap:                     # the simulator playing a physical robot (sim_backe
 
 compensation:                # the behaviour compensating a robot calibration (dribble/calibrate/compensation.py)
   calibration_file: ""       # calibration/<name>.yaml; "" = no compensation
+  latency_lookahead: true    # look ahead over the calibration's walk request latency (behaviour/latency_prediction.py)

@@ -111,7 +111,7 @@ def test_behaviour_compensates_a_calibration(tmp_path):
     from behaviour.dribbling_cognition import DribblingCognition, create_cognition
     cal_file = tmp_path / "robot.yaml"
     cal_file.write_text("calibration_of: robot\nreference: calibration/sim_default.yaml\n"
-                        "walk:\n  speed_scale: [0.8, 0.5, 2.0]\n  speed_bias_x_mm_s: 10.0\n"
+                        "walk:\n  speed_scale: [0.8, 0.5, 2.0]\n  speed_bias_x_mm_s: 10.0\n  request_latency_ms: 80.0\n"
                         "foot_selector:\n  shift_offset_mm: 5.0\n  hysteresis_offset_deg: -2.0\n"
                         "flc:\n  vy_gain_scale: 1.5\n"
                         "provenance:\n  source: test\n  logs: []\n  segments: []\n  fits: []\n")
@@ -131,13 +131,21 @@ def test_behaviour_compensates_a_calibration(tmp_path):
     fs = cog.inner.b.foot_selector
     assert fs.shift_mm == pytest.approx(base.behaviour.foot_selector.shift_mm + 5.0)
     assert fs.hysteresis_deg == pytest.approx(base.behaviour.foot_selector.hysteresis_deg - 2.0)
+    # the request latency is looked ahead by the behaviour (behaviour/latency_prediction.py)
+    assert cog.inner.b.latency_lookahead_ms == pytest.approx(base.behaviour.latency_lookahead_ms + 80.0)
+    assert cog.inner.lookahead.lookahead_ns == 80 * 1_000_000
+    off = tmp_path / "no_lookahead.yaml"
+    off.write_text("compensation:\n  latency_lookahead: false\n")
+    no_look = create_cognition(load_settings(extra=[str(over), str(off)]).settings)
+    assert no_look.inner.lookahead.lookahead_ns == 0 and not no_look.inner.lookahead.enabled
     assert isinstance(create_cognition(base), DribblingCognition)
     assert math.isfinite(cog.update(0, None, None, ()).motion_request.vx)
 
 
 def test_calibration_files_are_schema_checked(tmp_path):
     from dribble.errors import ConfigError
-    for name in ("robot_defaults", "robot_like_gap", "acceptance_gap"):
+    for name in ("robot_defaults", "robot_like_gap", "acceptance_gap", "acceptance_gap_walk", "acceptance_gap_world",
+                 "fitted_acceptance_gap"):
         load_robot_calibration(ROOT / "calibration" / f"{name}.yaml")
     bad = tmp_path / "bad.yaml"
     bad.write_text("calibration_of: x\nwalk:\n  speed_scale: [0.0, 1.0, 1.0]\n")

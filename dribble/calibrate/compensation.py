@@ -48,15 +48,17 @@ def compensated_settings(settings, cal: RobotCalibration):
                                compensation=dataclasses.replace(settings.compensation, calibration_file=""))
 
 
-def compensate_request(req: MotionRequest, cal: RobotCalibration, limits) -> MotionRequest:
-    """The request that makes the calibrated robot achieve `req` (stand requests pass unchanged)."""
+def compensate_request(req: MotionRequest, cal: RobotCalibration, limits, flc_gains: bool = True) -> MotionRequest:
+    """The request that makes the calibrated robot achieve `req` (stand requests pass unchanged); `flc_gains`:
+    also apply the calibration's FLC gain adjustment (the behaviour's requests, not a scripted walker's)."""
     if req.mode != MotionMode.WALK:
         return req
     w, g = cal.walk, cal.flc
+    gy, gt = (g.vy_gain_scale, g.vtheta_gain_scale) if flc_gains else (1.0, 1.0)
     sx, sy, st = w.speed_scale
     vx = (req.vx - w.speed_bias_x_mm_s) / sx
-    vy = (req.vy * g.vy_gain_scale - w.speed_bias_y_mm_s) / sy
-    vt = (req.vtheta * g.vtheta_gain_scale - math.radians(w.speed_bias_theta_deg_s)) / st
+    vy = (req.vy * gy - w.speed_bias_y_mm_s) / sy
+    vt = (req.vtheta * gt - math.radians(w.speed_bias_theta_deg_s)) / st
     vt_max = math.radians(limits.vtheta_max_deg_s)
     return dataclasses.replace(req, vx=min(vx, limits.vx_max_mm_s / sx),
                                vy=max(-limits.vy_max_mm_s / sy, min(limits.vy_max_mm_s / sy, vy)),
@@ -66,10 +68,11 @@ def compensate_request(req: MotionRequest, cal: RobotCalibration, limits) -> Mot
 class CompensatingCognition:
     """Wraps a cognition; corrects the walk request of each output for the calibrated robot."""
 
-    def __init__(self, inner, cal: RobotCalibration, limits):
+    def __init__(self, inner, cal: RobotCalibration, limits, flc_gains: bool = True):
         self.inner = inner
         self.cal = cal
         self.limits = limits
+        self.flc_gains = flc_gains
 
     def reset(self) -> None:
         reset = getattr(self.inner, "reset", None)
@@ -81,7 +84,7 @@ class CompensatingCognition:
         if out is None:
             return None
         return dataclasses.replace(out, motion_request=compensate_request(out.motion_request, self.cal,
-                                                                          self.limits))
+                                                                          self.limits, self.flc_gains))
 
     def __getattr__(self, name):  # the wrapped cognition's state (mode, filters ...) stays visible
         if name == "inner":
@@ -106,5 +109,7 @@ def compensated_cognition(settings, make_cognition):
 
 
 def compensating(settings, cognition):
-    """Any cognition (e.g. the t_walk measurement walker) with its requests corrected for the configured robot."""
-    return CompensatingCognition(cognition, configured_calibration(settings), settings.behaviour.limits)
+    """A scripted cognition (e.g. the t_walk measurement walker) with its requests corrected for the configured
+    robot's walk (speed scale and bias; not the FLC gain adjustment, which belongs to the behaviour)."""
+    return CompensatingCognition(cognition, configured_calibration(settings), settings.behaviour.limits,
+                                 flc_gains=False)

@@ -27,6 +27,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "dribble.cli.fake_lola_cmd",
     "dribble.cli.bundle_cmd",
     "dribble.cli.calibrate_cmd",
+    "dribble.cli.tune_compensation_cmd",
 )
 
 

@@ -123,6 +123,8 @@ def test_behaviour_compensates_a_calibration(tmp_path):
     assert out.vy == pytest.approx(20.0 * 1.5 / 0.5)
     assert out.vtheta == pytest.approx(0.1)
     assert compensate_request(MotionRequest.stand(0), cal, base.behaviour.limits) == MotionRequest.stand(0)
+    walker = compensate_request(req, cal, base.behaviour.limits, flc_gains=False)  # a scripted walk: no FLC gains
+    assert (walker.vx, walker.vy) == pytest.approx(((90.0 - 10.0) / 0.8, 20.0 / 0.5))
     over = tmp_path / "comp.yaml"
     over.write_text(f"compensation:\n  calibration_file: {cal_file}\n")
     s = load_settings(extra=[str(over)]).settings
@@ -145,7 +147,7 @@ def test_behaviour_compensates_a_calibration(tmp_path):
 def test_calibration_files_are_schema_checked(tmp_path):
     from dribble.errors import ConfigError
     for name in ("robot_defaults", "robot_like_gap", "acceptance_gap", "acceptance_gap_walk", "acceptance_gap_world",
-                 "fitted_acceptance_gap"):
+                 "fitted_acceptance_gap", "fitted_acceptance_gap_walk", "fitted_acceptance_gap_tuned"):
         load_robot_calibration(ROOT / "calibration" / f"{name}.yaml")
     bad = tmp_path / "bad.yaml"
     bad.write_text("calibration_of: x\nwalk:\n  speed_scale: [0.0, 1.0, 1.0]\n")

@@ -56,8 +56,9 @@ class SimSession:
             from sim_backend.reality_gap import GapEngine
             self.engine = GapEngine(self.engine, self.settings.sim_gap)
         self.cognition = cognition
+        from dribble.calibrate.compensation import configured_joint_offsets
         self.loop = Loop(self.settings.loop, self.backend, self.engine, cognition,
-                         percepts=None, observers=observers)
+                         percepts=None, observers=observers, joint_offsets=configured_joint_offsets(self.settings))
         self.loop.manage_backend = False
         self.frame_hooks = list(frame_hooks)
         #: set (e.g. by SIGINT/SIGTERM through dribble.runtime.loop.stop_on_signals) to end the episode early

@@ -4,6 +4,7 @@
 - Incoming sensor frames are checked: a frame with NaN/inf values is counted and reported as a `BackendError`
   naming the fields, so the motion thread reacts as to a failed read (safe stand) instead of acting on garbage.
 - The backend's joint order must be the NAO V6 order the rest of the stack uses.
+- With a robot's joint zero offsets (`hal.joint_offsets`), requests leave and readings arrive in true angles.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from __future__ import annotations
 from dribble.errors import BackendError
 from dribble.representations import JointRequest, SensorFrame
 from hal.backend import Backend, ClockMode
+from hal.joint_offsets import JointOffsets
 from hal.limits import JointLimiter
 from motion.nao_model import JOINT_NAMES
 
@@ -18,9 +20,11 @@ from motion.nao_model import JOINT_NAMES
 class HalBoundary:
     """Wraps one backend; the loop talks to the robot only through this."""
 
-    def __init__(self, backend: Backend, limiter: JointLimiter | None = None):
+    def __init__(self, backend: Backend, limiter: JointLimiter | None = None,
+                 offsets: JointOffsets | None = None):
         self.backend = backend
         self.limiter = limiter or JointLimiter()
+        self.offsets = offsets if offsets is not None and not offsets.is_zero else None
         self.bad_frames = 0
         self.last_bad_fields: list[str] = []
 
@@ -44,12 +48,12 @@ class HalBoundary:
             self.last_bad_fields = bad
             raise BackendError(f"backend '{self.backend.name}' frame {frame.frame}: non-finite values in "
                                f"{', '.join(bad)}")
-        return frame
+        return frame if self.offsets is None else self.offsets.from_robot(frame)
 
     def write(self, request: JointRequest) -> JointRequest:
-        """Clamp and send; returns what was actually sent."""
+        """Clamp and send; returns what was actually sent (in true angles: before the joint offsets)."""
         safe = self.limiter.apply(request)
-        self.backend.write(safe)
+        self.backend.write(safe if self.offsets is None else self.offsets.to_robot(safe))
         return safe
 
     def close(self) -> None:

@@ -1,6 +1,6 @@
 """The behaviour compensating a robot calibration (section `compensation`).
 
-Two thin adjustments:
+Behaviour adjustments (the HAL boundary applies the calibration's joint zero offsets, `configured_joint_offsets`):
 - a settings transformation (`compensated_settings`): foot selector shift and hysteresis offsets, the ball
   filter's rolling deceleration scaled by calibrated / reference deceleration, and the request latency looked
   ahead by the behaviour (`behaviour.latency_lookahead_ms`, behaviour/latency_prediction.py);
@@ -113,3 +113,13 @@ def compensating(settings, cognition):
     robot's walk (speed scale and bias; not the FLC gain adjustment, which belongs to the behaviour)."""
     return CompensatingCognition(cognition, configured_calibration(settings), settings.behaviour.limits,
                                  flc_gains=False)
+
+
+def configured_joint_offsets(settings):
+    """The configured robot calibration's joint zero offsets for the HAL boundary (None: no calibration, or no
+    offsets in it)."""
+    if not settings.compensation.calibration_file:
+        return None
+    from hal.joint_offsets import JointOffsets
+    offsets = JointOffsets.from_degrees(configured_calibration(settings).joint_offsets_deg)
+    return None if offsets.is_zero else offsets

@@ -2,7 +2,8 @@
 simulator calibration file (ball rolling friction, percept noise and latency) written next to it.
 
 `dribble validate --profile CAL.yaml` goes through `profile_overlay`. Not played: joint offsets (the simulated
-joints have none) and the walk speed bias (`sim_gap` has scales only).
+joints have none; on a robot the HAL boundary compensates them, hal/joint_offsets.py) and the walk speed bias
+(`sim_gap` has scales only).
 """
 
 from __future__ import annotations

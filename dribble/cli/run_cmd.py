@@ -103,8 +103,9 @@ def _run(args: argparse.Namespace, bundle_dir: Path) -> int:
         from dribble.mcaplog.recorder import Recorder
         meta = run_metadata(settings, seed=0, robot=args.backend, cognition=cognition_name, backend=args.backend)
         recorder = Recorder(args.record, meta, block_when_full=settings.loop.clock == "lockstep")
+    from dribble.calibrate.compensation import configured_joint_offsets
     loop = Loop(settings.loop, backend, engine, cognition, percepts=percept_socket,
-                observers=() if recorder is None else (recorder,))
+                observers=() if recorder is None else (recorder,), joint_offsets=configured_joint_offsets(settings))
     stop = threading.Event()
     try:
         with stop_on_signals(stop):

@@ -30,6 +30,7 @@ from dribble.runtime.timing import FrameTimer, TimingStats
 from dribble.runtime.watchdog import Watchdog
 from hal.backend import Backend, PerceptSource
 from hal.boundary import HalBoundary
+from hal.joint_offsets import JointOffsets
 from motion.engine import MotionEngine
 
 
@@ -84,10 +85,11 @@ class Loop:
     """One robot's stack: HAL boundary + motion engine + cognition, wired by the loop settings."""
 
     def __init__(self, loop_settings, backend: Backend, engine: MotionEngine, cognition: Cognition,
-                 percepts: Optional[PerceptSource] = None, observers: Sequence[Observer] = ()):
+                 percepts: Optional[PerceptSource] = None, observers: Sequence[Observer] = (),
+                 joint_offsets: Optional[JointOffsets] = None):
         self.cfg = loop_settings
         self.backend = backend
-        self.hal = HalBoundary(backend)
+        self.hal = HalBoundary(backend, offsets=joint_offsets)
         self.engine = engine
         self.cognition = cognition
         self.percepts = percepts

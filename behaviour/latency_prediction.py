@@ -15,8 +15,7 @@ import dataclasses
 import math
 from collections import deque
 
-from behaviour.geometry import robot_to_field, wrap_angle
-from behaviour.odometry_history import transform_point
+from behaviour.odometry_history import compose, transform_point
 from dribble.representations import BallModel, MotionMode, MotionRequest, RobotPose
 
 
@@ -29,12 +28,6 @@ def twist_displacement(vx: float, vy: float, vtheta: float, dt: float) -> tuple[
     s, c = math.sin(dth), math.cos(dth)
     a, b = s / vtheta, (1.0 - c) / vtheta
     return (a * vx - b * vy, b * vx + a * vy, dth)
-
-
-def compose_delta(a: tuple[float, float, float], b: tuple[float, float, float]) -> tuple[float, float, float]:
-    """The displacement `a` followed by `b` (b given in the frame reached by a)."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2])
 
 
 def rolled_distance(speed: float, deceleration: float, dt: float) -> float:
@@ -85,7 +78,7 @@ class LatencyPredictor:
             start = max(t_r + L, t_ns)
             end = min(reqs[i + 1][0] + L if i + 1 < len(reqs) else t_ns + L, t_ns + L)
             if end > start:
-                total = compose_delta(total, twist_displacement(vx, vy, vth, (end - start) * 1e-9))
+                total = compose(total, twist_displacement(vx, vy, vth, (end - start) * 1e-9))
         return total
 
     def predict(self, t_ns: int, ball: BallModel, pose: RobotPose) -> tuple[BallModel, RobotPose]:
@@ -104,6 +97,6 @@ class LatencyPredictor:
         px, py = transform_point(bx, by, d)
         c, s = math.cos(d[2]), math.sin(d[2])
         future_ball = dataclasses.replace(ball, x=px, y=py, vx=c * vx + s * vy, vy=-s * vx + c * vy)
-        fx, fy = robot_to_field(d[0], d[1], pose.x, pose.y, pose.theta)
-        future_pose = dataclasses.replace(pose, x=fx, y=fy, theta=wrap_angle(pose.theta + d[2]))
+        fx, fy, ftheta = compose((pose.x, pose.y, pose.theta), d)
+        future_pose = dataclasses.replace(pose, x=fx, y=fy, theta=ftheta)
         return future_ball, future_pose

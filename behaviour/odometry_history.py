@@ -7,7 +7,7 @@ import bisect
 import math
 from collections import deque
 
-from behaviour.geometry import wrap_angle
+from behaviour.geometry import robot_to_field, wrap_angle
 from dribble.representations import Odometry
 
 
@@ -16,6 +16,12 @@ def odometry_delta(a: tuple[float, float, float], b: tuple[float, float, float])
     dx, dy = b[0] - a[0], b[1] - a[1]
     c, s = math.cos(a[2]), math.sin(a[2])
     return (c * dx + s * dy, -s * dx + c * dy, wrap_angle(b[2] - a[2]))
+
+
+def compose(pose: tuple[float, float, float], delta: tuple[float, float, float]) -> tuple[float, float, float]:
+    """Pose after moving by `delta` (given in the frame of `pose`): the inverse of `odometry_delta`."""
+    x, y = robot_to_field(delta[0], delta[1], *pose)
+    return (x, y, wrap_angle(pose[2] + delta[2]))
 
 
 def transform_point(px: float, py: float, delta: tuple[float, float, float]) -> tuple[float, float]:

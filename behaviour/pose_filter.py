@@ -10,16 +10,10 @@ from __future__ import annotations
 import math
 from typing import Sequence
 
-from behaviour.geometry import robot_to_field, wrap_angle
-from behaviour.odometry_history import OdometryHistory, odometry_delta
+from behaviour.geometry import wrap_angle
+from behaviour.odometry_history import OdometryHistory, compose, odometry_delta
 from behaviour.settings import PoseFilterSettings
 from dribble.representations import Odometry, RobotPose
-
-
-def compose(pose: tuple[float, float, float], delta: tuple[float, float, float]) -> tuple[float, float, float]:
-    """Field pose after moving by `delta` (given in the robot's own frame)."""
-    x, y = robot_to_field(delta[0], delta[1], *pose)
-    return (x, y, wrap_angle(pose[2] + delta[2]))
 
 
 class PoseFilter:

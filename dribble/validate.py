@@ -38,6 +38,11 @@ class ValidateSpec:
     scenes_file: str | None = None
     record: bool = False
 
+    @property
+    def seeds(self) -> list[int]:
+        """The noise seed of each run of a scene (run i: seed·1000 + i)."""
+        return [self.seed * 1000 + i for i in range(self.runs)]
+
     def scene_file(self):
         from behaviour.scenes import SCENES_FILE, load_scenes
         return load_scenes(Path(self.scenes_file) if self.scenes_file else SCENES_FILE)
@@ -102,8 +107,7 @@ def validate(spec: ValidateSpec, workers: int, progress: bool = True) -> dict:
     (out / "runs").mkdir(parents=True, exist_ok=True)
     t_walk_file = out / "t_walk.json"
     t_walk = json.loads(t_walk_file.read_text()) if t_walk_file.is_file() else {}
-    todo = [(spec, n, spec.seed * 1000 + i) for n in names for i in range(spec.runs)
-            if not run_path(out, n, spec.seed * 1000 + i).is_file()]
+    todo = [(spec, n, seed) for n in names for seed in spec.seeds if not run_path(out, n, seed).is_file()]
     missing_walk = [(spec, n) for n in names if n not in t_walk]
     ctx = mp.get_context("spawn")
     t0 = time.perf_counter()
@@ -143,7 +147,7 @@ def _mean_std(xs: list[float]) -> tuple[float, float]:
 
 def summarise(spec: ValidateSpec, names: list[str], t_walk: dict) -> dict:
     out = Path(spec.out)
-    seeds = [spec.seed * 1000 + i for i in range(spec.runs)]
+    seeds = spec.seeds
     table = {}
     for name in names:
         rs = load_results(out, name, seeds)
@@ -180,7 +184,7 @@ def write_outputs(spec: ValidateSpec, table: dict, profile: str, command: str) -
               "over all runs. t_walk: the same path without the ball at maximum speed in the same simulator and "
               "profile.", ""]
     scenes = spec.scene_file()
-    seeds = [spec.seed * 1000 + i for i in range(spec.runs)]
+    seeds = spec.seeds
     for name in table:
         rs = load_results(out, name, seeds)
         results = [SceneResult(scene=r["scene"], seed=r["seed"], success=r["success"], reason=r["reason"],

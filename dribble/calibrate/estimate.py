@@ -6,12 +6,9 @@ import math
 from pathlib import Path
 from typing import Sequence
 
-import yaml
-
 from dribble.calibrate import fit
 from dribble.calibrate.logdata import CalibrationLogError, read_series
-from dribble.calibrate.schema import load_robot_calibration
-from dribble.configloader import parse_layer
+from dribble.calibrate.schema import write_calibration_file
 
 MIN_LOG_S = 3.0
 
@@ -103,14 +100,7 @@ def calibration_tree(result: dict, name: str) -> dict:
 
 
 def write_calibration(result: dict, out: Path) -> Path:
-    """Write the calibration file (refusing to overwrite one that is not a calibration) and check it loads."""
-    text = ("# Fitted by `dribble calibrate` (dribble/calibrate/estimate.py); values relative to the reference\n"
-            "# simulator calibration. Keys not listed come from calibration/robot_defaults.yaml.\n"
-            + yaml.safe_dump(calibration_tree(result, out.stem), sort_keys=False, width=120))
-    parse_layer(text, str(out))
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(".partial")
-    tmp.write_text(text)
-    load_robot_calibration(tmp)  # schema check before it replaces anything
-    tmp.replace(out)
-    return out
+    """Write the calibration file; it replaces `out` only after it parses and passes the schema."""
+    header = ("# Fitted by `dribble calibrate` (dribble/calibrate/estimate.py); values relative to the reference\n"
+              "# simulator calibration. Keys not listed come from calibration/robot_defaults.yaml.\n")
+    return write_calibration_file(out, header, calibration_tree(result, out.stem))

@@ -9,11 +9,14 @@ achieves 85 % of what the nominal simulated robot achieves for the same request.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
 
-from dribble.configloader import build, merge_layers, param, read_layer
+import yaml
+
+from dribble.configloader import build, merge_layers, param, parse_layer, read_layer
 from dribble.errors import ConfigError
 
 CALIBRATION_DIR = Path(__file__).resolve().parent.parent.parent / "calibration"
@@ -102,3 +105,18 @@ def load_robot_calibration(*files: str | Path, defaults: Path = DEFAULTS_FILE) -
             raise ConfigError(f"{layer.source}: not a robot calibration (no top-level '{MARKER_KEY}' key)")
     merged = merge_layers(layers + [read_layer(defaults, "robot calibration defaults")])
     return build(RobotCalibration, merged)
+
+
+def write_calibration_file(path: Path, header: str, data: dict) -> Path:
+    """Write the calibration tree `data` (sections in the schema's order) under the comment `header`; it must
+    parse and pass the schema before it replaces anything at `path`."""
+    order = [f.name for f in dataclasses.fields(RobotCalibration)]
+    data = {k: data[k] for k in sorted(data, key=lambda k: (order.index(k) if k in order else len(order), k))}
+    text = header + yaml.safe_dump(data, sort_keys=False, width=120)
+    parse_layer(text, str(path))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".partial")
+    tmp.write_text(text)
+    load_robot_calibration(tmp)
+    tmp.replace(path)
+    return path

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import yaml
 
-from dribble.calibrate.schema import is_calibration_file, load_robot_calibration
+from dribble.calibrate.schema import is_calibration_file, load_robot_calibration, write_calibration_file
 from dribble.configloader import parse_layer, read_layer
 from dribble.errors import DribbleError
 
@@ -78,7 +78,7 @@ def objective(runs: list[dict], penalty_s: float) -> float:
     return statistics.fmean(r["time_s"] + (0.0 if r["success"] else penalty_s) for r in runs)
 
 
-def _write_yaml(path: Path, header: str, data: dict) -> None:
+def _write_overlay(path: Path, header: str, data: dict) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     text = header + yaml.safe_dump(data, sort_keys=False, width=120)
     parse_layer(text, str(path))
@@ -101,19 +101,17 @@ def tune(spec: TuneSpec, workers: int, progress: bool = True) -> dict:
     for k, gain in enumerate(spec.gains):
         name = candidate_name(gain)
         cand = out / "candidates" / f"{name}.yaml"
-        _write_yaml(cand, f"# Candidate of dribble tune-compensation (FLC gain scale {gain}); do not edit.\n",
-                    calibration_with_gain(data, gain))
-        load_robot_calibration(cand)
+        write_calibration_file(cand, f"# Candidate of dribble tune-compensation (FLC gain scale {gain}); do not "
+                                     "edit.\n", calibration_with_gain(data, gain))
         comp = out / "candidates" / f"{name}-compensate.yaml"
-        _write_yaml(comp, "# Settings overlay of dribble tune-compensation; do not edit.\n",
-                    {"compensation": {"calibration_file": str(cand.resolve())}})
+        _write_overlay(comp, "# Settings overlay of dribble tune-compensation; do not edit.\n",
+                       {"compensation": {"calibration_file": str(cand.resolve())}})
         vspec = ValidateSpec(scenes=spec.scenes, runs=spec.runs, seed=spec.seed, out=str(out / name),
                              profile_overlays=(played,), config=(str(comp),))
         if progress:
             sys.stderr.write(f"tune-compensation: candidate {k + 1}/{len(spec.gains)}: FLC gain scale {gain}\n")
         table = validate(vspec, workers, progress=progress)
-        seeds = [spec.seed * 1000 + i for i in range(spec.runs)]
-        runs = [r for scene in table for r in load_results(out / name, scene, seeds)]
+        runs = [r for scene in table for r in load_results(out / name, scene, vspec.seeds)]
         entry = {"gain": gain, "objective_s": objective(runs, spec.failure_penalty_s),
                  "runs": len(runs), "failures": sum(not r["success"] for r in runs),
                  "scenes": {s: {"t_f_mean_s": e["t_f_mean_s"], "success_rate": e["success_rate"],
@@ -146,11 +144,6 @@ def write_tuned_calibration(spec: TuneSpec, result: dict, path: Path) -> Path:
         f"simulator playing {spec.calibration}, behaviour compensating it; scenes {','.join(spec.scenes)} x "
         f"{spec.runs} runs, noise seeds {seeds}; mean dribbling time per gain, a failure +"
         f"{spec.failure_penalty_s:g} s: {figures})"]
-    order = ("calibration_of", "reference", "walk", "joint_offsets_deg", "foot_selector", "flc", "percept", "ball",
-             "provenance")
-    data = {k: data[k] for k in sorted(data, key=lambda k: (order.index(k) if k in order else len(order), k))}
     header = (f"# {spec.calibration} with its FLC gain adjustment tuned by `dribble tune-compensation`\n"
               "# (dribble/calibrate/tune.py). Keys not listed come from calibration/robot_defaults.yaml.\n")
-    _write_yaml(path, header, data)
-    load_robot_calibration(path)
-    return path
+    return write_calibration_file(path, header, data)

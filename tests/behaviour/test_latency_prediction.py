@@ -8,7 +8,8 @@ import pytest
 
 from behaviour.alignment import AlignmentBehaviour
 from behaviour.dribbling_cognition import create_cognition
-from behaviour.latency_prediction import LatencyPredictor, compose_delta, rolled_distance, twist_displacement
+from behaviour.latency_prediction import LatencyPredictor, rolled_distance, twist_displacement
+from behaviour.odometry_history import compose, odometry_delta
 from dribble.representations import BallModel, BallPercept, MotionMode, MotionRequest, RobotPose
 from dribble.settings import load_settings
 
@@ -34,7 +35,8 @@ def test_twist_displacement_straight_and_on_an_arc():
     assert twist_displacement(100.0, 0.0, math.pi / 2, 1.0) == pytest.approx((r, r, math.pi / 2))
     # composing two halves of the arc gives the whole arc
     half = twist_displacement(100.0, 0.0, math.pi / 2, 0.5)
-    assert compose_delta(half, half) == pytest.approx((r, r, math.pi / 2))
+    assert compose(half, half) == pytest.approx((r, r, math.pi / 2))
+    assert odometry_delta((0.0, 0.0, 0.0), compose((0.0, 0.0, 0.0), half)) == pytest.approx(half)
 
 
 def test_rolled_distance_stops_without_rolling_back():

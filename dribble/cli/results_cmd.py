@@ -34,9 +34,8 @@ def _names(values) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from dribble.offline.results.campaign import listing
+    from dribble.offline.results.campaign import listing, load_targets
     from dribble.offline.results.campaign import run as run_campaign
-    from dribble.offline.results.registry import load_targets
     if args.workers < 1:
         raise DribbleError("--workers must be at least 1")
     targets = load_targets()

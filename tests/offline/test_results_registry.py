@@ -89,7 +89,7 @@ def test_every_file_kind_carries_its_provenance(tmp_path):
 
 
 def test_the_registry_knows_every_headline_result():
-    targets = registry.load_targets()
+    targets = campaign.load_targets()
     for name in ("ball_pushing_kinematic", "ball_pushing_pybullet", "validation_sim", "validation_robot_like",
                  "flc_tuning", "paper_comparison", "sim_walk_trials"):
         assert name in targets and targets[name].outputs and targets[name].minutes > 0

@@ -18,28 +18,30 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--pybullet-episodes", type=int, default=3, help="pybullet episodes (0: skip)")
 
 
-def _controller():
+def _controller(task):
     from behaviour.rl.models import DiscreteModel, load_mdp
-    from dribble.offline.training.agent_push import AgentPushController
+    from dribble.offline.training.push_episodes import make_controller
     from dribble.offline.training.sarsa import SarsaLambda, load_training_setup
     setup = load_training_setup()
     model = DiscreteModel.named("M1")
     agent = SarsaLambda(model.n_states, model.n_actions, setup.sarsa, seed=0)
-    return AgentPushController(agent, model, load_mdp().rewards["R1"], int(setup.agent_period_ms * 1e6))
+    return make_controller(agent, model, load_mdp().rewards["R1"], task, setup)
 
 
 def run(args: argparse.Namespace) -> dict:
     from dribble.offline.bench import settings_of
     from dribble.offline.scenes.definitions import load_scenes
-    from dribble.offline.training.push_episodes import make_runner
+    from dribble.offline.training.push_episodes import make_runner, pushing_task
     from dribble.offline.training.sarsa import epsilon_schedule, load_training_setup
     settings = settings_of(args).settings
     scene = load_scenes().scene("1")
-    sarsa = load_training_setup().sarsa
+    setup = load_training_setup()
+    sarsa = setup.sarsa
+    task = pushing_task(settings, scene.timeout_s, setup)
     rates = []
     for _ in range(max(1, args.runs)):
-        c = _controller()
-        runner = make_runner("kinematic", settings, c, scene.timeout_s)
+        c = _controller(task)
+        runner = make_runner("kinematic", settings, c, task)
         t0 = time.perf_counter()
         for e in range(args.episodes):
             runner.run(c, scene, seed=e, epsilon=epsilon_schedule(e, args.episodes, sarsa.epsilon0, sarsa.decay))
@@ -47,8 +49,8 @@ def run(args: argparse.Namespace) -> dict:
     out = {"benchmark": "train", "kinematic_episodes_per_minute": statistics.median(rates),
            "kinematic_runs": rates, "kinematic_episodes_per_run": args.episodes}
     if args.pybullet_episodes > 0:
-        c = _controller()
-        runner = make_runner("pybullet", settings, c, scene.timeout_s)
+        c = _controller(task)
+        runner = make_runner("pybullet", settings, c, task)
         walls, sims = [], []
         try:
             for e in range(args.pybullet_episodes):

@@ -24,9 +24,14 @@ from dribble.offline.results.registry import (
     Context,
     Target,
     code_revision,
-    load_targets,
     utc_now,
 )
+
+
+def load_targets() -> dict[str, Target]:
+    """The registry with the built-in targets registered (dribble/offline/results/targets.py)."""
+    from dribble.offline.results import registry, targets  # noqa: F401  (importing targets registers them)
+    return registry.TARGETS
 
 
 def ordered(targets: dict[str, Target], names: Iterable[str]) -> list[Target]:

@@ -62,11 +62,6 @@ def target(name: str, *, outputs: tuple[str, ...], minutes: float, pybullet: boo
     return register
 
 
-def load_targets() -> dict[str, Target]:
-    import dribble.offline.results.targets  # noqa: F401  (registers the targets)
-    return TARGETS
-
-
 def code_revision() -> str:
     """The git revision of the code: HEAD, with '-dirty' when a tracked file outside results/ differs from it."""
     def git(*args: str) -> str:

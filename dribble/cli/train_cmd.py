@@ -30,9 +30,10 @@ def register(sub) -> None:
     p.add_argument("--timeout-s", type=float, help="episode timeout (s; default: the scene's timeout_s)")
     p.add_argument("--eval-episodes", type=int, metavar="N",
                    help="greedy evaluation episodes per run on held-out seeds (default: training.yaml evaluation)")
-    p.add_argument("--paper-episode", action="store_true",
-                   help="the paper's episode: only the robot crossing the goal line (or a failure: off the carpet, "
-                        "timeout, fall) ends it, not the ball leaving the field (training.yaml episode)")
+    p.add_argument("--episode-end", choices=("paper", "ball-out"),
+                   help="paper: only the robot crossing the goal line (or a failure: off the carpet, timeout, fall) "
+                        "ends an episode; ball-out: the ball leaving the field ends it too, as a failure (default: "
+                        "training.yaml episode.end_on_ball_out)")
     p.add_argument("--no-baselines", action="store_true",
                    help="skip the constant-speed baselines (training.yaml baselines) on the same seeds")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
@@ -57,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
     specs = [TrainSpec(model=m, reward=r, episodes=args.episodes, runs=args.runs, sim=args.sim, seed=args.seed,
                        out=str(args.out), timeout_s=args.timeout_s, robot=args.robot, location=args.location,
                        scenario=args.scenario, config=tuple(args.config), eval_episodes=args.eval_episodes,
-                       end_on_ball_out=False if args.paper_episode else None)
+                       end_on_ball_out=None if args.episode_end is None else args.episode_end == "ball-out")
              for m, r in combos]
     jobs = list(specs)
     if not args.no_baselines:

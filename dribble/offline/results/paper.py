@@ -18,10 +18,10 @@ from typing import Optional
 
 from dribble.offline.stats import MeanCI, bootstrap_ratio, mean_ci, welch
 
-SOURCES = {"kin": "ball_pushing_kinematic.json", "kin_paper": "ball_pushing_kinematic_paper_episode.json",
+SOURCES = {"kin": "ball_pushing_kinematic.json", "kin_ball_out": "ball_pushing_kinematic_ball_out.json",
            "pyb": "ball_pushing_pybullet.json", "val_sim": "validation_sim/summary.json",
            "val_robot": "validation_robot_like/summary.json", "flc": "flc_tuning.json"}
-TARGET_OF = {"kin": "ball_pushing_kinematic", "kin_paper": "ball_pushing_kinematic_paper_episode",
+TARGET_OF = {"kin": "ball_pushing_kinematic", "kin_ball_out": "ball_pushing_kinematic_ball_out",
              "pyb": "ball_pushing_pybullet", "val_sim": "validation_sim", "val_robot": "validation_robot_like",
              "flc": "flc_tuning"}
 
@@ -225,7 +225,7 @@ def claim_sim_better(sim: Optional[dict], robot: Optional[dict]) -> tuple[str, s
 
 def learned_vs_baseline(data: dict, val: dict) -> list[str]:
     rows = []
-    for key, label in (("kin", "kinematic training"), ("kin_paper", "kinematic training, paper's episode"),
+    for key, label in (("kin", "kinematic training"), ("kin_ball_out", "kinematic training, ball-out ending"),
                        ("pyb", "pybullet training")):
         d = data[key]
         if d is None or not d.get("best_constant"):
@@ -287,17 +287,17 @@ def paper_comparison_markdown(results: Path) -> str:
              "|---|---|---|---|---|---|"]
     for claim, (kt, kv), (pt, pv), rule in rows:
         lines.append(f"| {claim} | {kt} | **{kv}** | {pt} | **{pv}** | {' '.join(rule.split())} |")
-    if d["kin_paper"] is not None:
-        lines += ["", "With the paper's episode (only the robot crossing the goal line ends it; "
-                  "`ball_pushing_kinematic_paper_episode.md`):", "",
-                  "| claim | ours, kinematic model, paper's episode | verdict |", "|---|---|---|"]
+    if d["kin_ball_out"] is not None:
+        lines += ["", "With a ball-out ending instead of the paper's episode (the ball leaving the field ends the "
+                  "episode as a failure with the worst-case failure reward; `ball_pushing_kinematic_ball_out.md`):",
+                  "", "| claim | ours, kinematic model, ball-out ending | verdict |", "|---|---|---|"]
         for claim, fn in (("M1 converges in about 50 episodes", claim_m1_converges),
                           ("M2-R1 converges about 75 % slower", claim_m2r1_slower),
                           ("M2-R1 ends about 10 % better", claim_m2r1_better),
                           ("M1 dribbles 15–20 % slower than M2", claim_m1_slower_than_m2),
                           ("M1-R1 has about half the faults", claim_m1r1_faults),
                           ("push speed ≈ 40 mm/s at a biased ρ", claim_push_speed)):
-            t, v = fn(d["kin_paper"], "kin_paper")
+            t, v = fn(d["kin_ball_out"], "kin_ball_out")
             lines.append(f"| {claim} | {t} | **{v}** |")
     lines += ["", "## The dribbling engine (validation, paper §3.2, Table 5)", "",
               "| claim | ours, pybullet | verdict | rule |", "|---|---|---|---|"]

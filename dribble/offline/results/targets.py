@@ -37,15 +37,15 @@ def _publish_training(ctx: Context, out: Path, stem: str) -> dict:
 
 def _train(ctx: Context, args: tuple[str, ...], stem: str) -> dict:
     out = ctx.work / "train"
-    ctx.dribble("train", *args, "--out", out, "--workers", ctx.workers, "--no-progress")
+    ctx.dribble("train", *args, "--out", out, "--workers", ctx.workers)
     return _publish_training(ctx, out, stem)
 
 
 @target("ball_pushing_kinematic", minutes=15, pybullet=False,
         outputs=("ball_pushing_kinematic.md", "ball_pushing_kinematic.json", "ball_pushing_kinematic_curves.png",
                  "ball_pushing_kinematic_policy_M1-R1.png", "ball_pushing_kinematic_policy_M1-R2.png"),
-        doc="SARSA(λ) ball pushing, all four model/reward combinations, 10 runs x 300 episodes in the kinematic "
-            "model, greedy held-out evaluation, constant-speed baselines (Fig. 4, Fig. 5)")
+        doc="SARSA(λ) ball pushing with the paper's episode, all four model/reward combinations, 10 runs x 300 "
+            "episodes in the kinematic model, greedy held-out evaluation, constant-speed baselines (Fig. 4, Fig. 5)")
 def ball_pushing_kinematic(ctx: Context) -> None:
     summary = _train(ctx, KINEMATIC_TRAIN, "ball_pushing_kinematic")
     e = summary["combos"]["M1-R1"]["eval"]
@@ -56,15 +56,14 @@ def ball_pushing_kinematic(ctx: Context) -> None:
         "F", range(len(e["per_run_fitness"]))))
 
 
-@target("ball_pushing_kinematic_paper_episode", minutes=15, pybullet=False,
-        outputs=("ball_pushing_kinematic_paper_episode.md", "ball_pushing_kinematic_paper_episode.json",
-                 "ball_pushing_kinematic_paper_episode_curves.png",
-                 "ball_pushing_kinematic_paper_episode_policy_M1-R1.png",
-                 "ball_pushing_kinematic_paper_episode_policy_M1-R2.png"),
-        doc="the same training with the paper's episode: only the robot crossing the goal line ends it (the ball "
-            "leaving the field does not)")
-def ball_pushing_kinematic_paper_episode(ctx: Context) -> None:
-    _train(ctx, KINEMATIC_TRAIN + ("--paper-episode",), "ball_pushing_kinematic_paper_episode")
+@target("ball_pushing_kinematic_ball_out", minutes=15, pybullet=False,
+        outputs=("ball_pushing_kinematic_ball_out.md", "ball_pushing_kinematic_ball_out.json",
+                 "ball_pushing_kinematic_ball_out_curves.png", "ball_pushing_kinematic_ball_out_policy_M1-R1.png",
+                 "ball_pushing_kinematic_ball_out_policy_M1-R2.png"),
+        doc="the same training with a ball-out ending (the ball leaving the field ends the episode as a failure, "
+            "with the worst-case failure reward) instead of the paper's episode")
+def ball_pushing_kinematic_ball_out(ctx: Context) -> None:
+    _train(ctx, KINEMATIC_TRAIN + ("--episode-end", "ball-out"), "ball_pushing_kinematic_ball_out")
 
 
 @target("ball_pushing_pybullet", minutes=50, pybullet=True,
@@ -165,7 +164,7 @@ def sim_walk_trials_fine_physics(ctx: Context) -> None:
 
 
 @target("paper_comparison", minutes=0.1, pybullet=False, outputs=("paper_comparison.md",),
-        depends=("ball_pushing_kinematic", "ball_pushing_kinematic_paper_episode", "ball_pushing_pybullet",
+        depends=("ball_pushing_kinematic", "ball_pushing_kinematic_ball_out", "ball_pushing_pybullet",
                  "validation_sim", "validation_robot_like", "flc_tuning"),
         doc="each claim of the paper against ours (kinematic model, pybullet) with CIs and a verdict")
 def paper_comparison(ctx: Context) -> None:

@@ -2,7 +2,8 @@
 
 The robot starts behind the ball, aligned with the target; the alignment controllers hold vy and vθ; the agent
 sets vx. Success: the robot crosses the opponent goal line (the paper's terminal state). Failures: the ball
-leaves the field (only with `episode.end_on_ball_out`, training.yaml; the paper has no such ending), the robot or
+leaves the field (only with `episode.end_on_ball_out`, training.yaml, off by default: the paper has no such
+ending), the robot or
 the ball leaves the carpet (field + border: nothing is reachable beyond), the timeout passes, or the robot falls
 (pybullet). A failing episode ends with the terminal reward `failure_reward` (dribble/offline/training/rewards.py),
 so that no failing episode returns more than a successful one.

@@ -9,9 +9,12 @@ sarsa:                       # paper-reconstruction.md §5 [HIGH]: tabular SARSA
   q0: 0.0                    # initial Q
 agent_period_ms: 200.0       # the agent acts every Ts = 0.2 s (the authors' 1-D emulation, §5 / §9c)
 episode:                     # dribble/offline/training/pushing_task.py
-  end_on_ball_out: true      # the ball leaving the field ends the episode as a failure (not in the paper, whose
-                             # episode ends only when the robot crosses the goal line: false). Every failing
-                             # ending gets the worst-case terminal reward (rewards.py), so losing the ball never pays
+  end_on_ball_out: false     # false: the paper's episode, which only the robot crossing the goal line ends (or a
+                             # failure: robot or ball off the carpet, timeout, fall). true: the ball leaving the
+                             # field ends it too, as a failure. Every failing ending gets the worst-case terminal
+                             # reward (rewards.py), so losing the ball never pays. With true, the agent learns to
+                             # crawl: a ball-out's penalty comes within tens of steps, a timeout's is discounted
+                             # away (results/ball_pushing_kinematic_ball_out.md)
   jitter: true               # each episode starts from the scene jittered by its seed (scenes.yaml `jitter`)
 evaluation:                  # after training, each run's greedy policy (epsilon 0, no learning) on held-out seeds
   episodes: 10               # per run; seeds run_seed*100000 + 50000 + j (training episodes use + e < 50000)

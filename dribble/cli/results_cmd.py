@@ -64,6 +64,11 @@ def run(args: argparse.Namespace) -> int:
     names = [n for n in names if n not in set(_names(args.skip))]
     if args.no_pybullet:
         names = [n for n in names if not targets[n].pybullet]
+    import signal
+
+    def terminate(signum, frame):   # SIGTERM (a batch system, kill PID) ends like Ctrl-C: finished work is kept
+        raise KeyboardInterrupt
+    signal.signal(signal.SIGTERM, terminate)
     invocation = "dribble " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:2] == ["results"] \
         else "dribble results"
     try:

@@ -4,8 +4,9 @@ files in results/), so they are re-made with them and cannot go stale.
 Each claim of the paper (paper-reconstruction.md §8; the issue's list) is set against our figure in the kinematic
 model and in pybullet with its 95 % interval, and gets a verdict by a rule stated beside it:
 
-- **reproduced** — our interval overlaps the paper's stated range (the range is given in the rule);
-- **not reproduced** — it does not;
+- **reproduced** — our interval overlaps the paper's stated range (the range is given in the rule) and, for a
+  claimed difference, excludes "no difference";
+- **not reproduced** — it does not (the row shows why: outside the range, or no significant difference);
 - **different** — the comparison cannot be like for like, for the stated reason (e.g. no physical robot here).
 """
 
@@ -104,7 +105,7 @@ def claim_m1_converges(data: Optional[dict], key: str) -> tuple[str, str]:
 
 def claim_m2r1_slower(data: Optional[dict], key: str) -> tuple[str, str]:
     """M2-R1 converges about 75 % slower than M1-R1. Rule: the bootstrap interval of the ratio of mean per-run
-    convergence episodes overlaps [1.5, 2.0]."""
+    convergence episodes overlaps [1.5, 2.0] and lies above 1."""
     a, b = _combo(data, "M2-R1"), _combo(data, "M1-R1")
     if a is None or b is None:
         return "–", _verdict(None, _missing(key))
@@ -116,7 +117,7 @@ def claim_m2r1_slower(data: Optional[dict], key: str) -> tuple[str, str]:
             f"only: {len(ra)}/{a['runs']}, {len(rb)}/{b['runs']})")
     if a["episodes"] <= 100:
         return text, f"different: runs of {a['episodes']} episodes are too short to compare convergence"
-    return text, _verdict(_overlaps(r, 1.5, 2.0))
+    return text, _verdict(bool(_overlaps(r, 1.5, 2.0)) and r.lo > 1.0)
 
 
 def claim_m2r1_better(data: Optional[dict], key: str) -> tuple[str, str]:
@@ -158,7 +159,7 @@ def _per_run(e: dict, key: str) -> list[float]:
 
 def claim_m1r1_faults(data: Optional[dict], key: str) -> tuple[str, str]:
     """M1-R1 has about half the fault time of the other three. Rule: faults(M1-R1) / mean faults(others), greedy
-    held-out, has an interval overlapping [0.35, 0.65]."""
+    held-out, has an interval overlapping [0.35, 0.65] and lying below 1."""
     if data is None or any(_combo(data, c) is None or "eval" not in _combo(data, c) for c in
                            ("M1-R1", "M1-R2", "M2-R1", "M2-R2")):
         return "–", _verdict(None, _missing(key))
@@ -168,7 +169,7 @@ def claim_m1r1_faults(data: Optional[dict], key: str) -> tuple[str, str]:
         return (f"M1-R1 {sum(a) / len(a):.1f} %, others 0 %"), "different: the others have no faults to halve"
     r = bootstrap_ratio(a, others)
     return (f"ratio {_ci(r, 2)} (M1-R1 {sum(a) / len(a):.1f} %, others {sum(others) / len(others):.1f} % of the "
-            "time)"), _verdict(_overlaps(r, 0.35, 0.65))
+            "time)"), _verdict(bool(_overlaps(r, 0.35, 0.65)) and r.hi < 1.0)
 
 
 def claim_push_speed(data: Optional[dict], key: str) -> tuple[str, str]:

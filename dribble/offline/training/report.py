@@ -208,7 +208,8 @@ def plot_learning_curves(out: Path, combos: list[str], path: Path, summary: Opti
         mean, half = curve([{"success": r["success"].astype(float)} for r in runs], "success")
         x = np.arange(1, len(mean) + 1)
         line, = ax_s.plot(x, 100.0 * mean, label=combo)
-        ax_s.fill_between(x, 100.0 * (mean - half), 100.0 * (mean + half), color=line.get_color(), alpha=0.2)
+        ax_s.fill_between(x, 100.0 * np.clip(mean - half, 0.0, 1.0), 100.0 * np.clip(mean + half, 0.0, 1.0),
+                          color=line.get_color(), alpha=0.2)
         eps = runs[0]["epsilon"]
     best = (summary or {}).get("best_constant")
     if best and n_max:

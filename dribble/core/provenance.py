@@ -10,13 +10,17 @@ from dribble.core.paths import PROJECT_ROOT as REPO_ROOT
 
 
 def git_revision() -> str:
-    """`git describe --always --dirty` of the source tree, or 'none' outside a git checkout."""
+    """`git describe --always` of the source tree, with '-dirty' when a tracked file outside results/ differs from
+    it (measured results being written are not a change of the code), or 'none' outside a git checkout."""
+    def git(*args: str) -> str:
+        out = subprocess.run(["git", *args], cwd=REPO_ROOT, capture_output=True, text=True, timeout=10)
+        return out.stdout.strip() if out.returncode == 0 else ""
     try:
-        out = subprocess.run(["git", "describe", "--always", "--dirty"], cwd=REPO_ROOT, capture_output=True,
-                             text=True, timeout=10)
+        rev = git("describe", "--always")
+        dirty = git("status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)results")
     except (OSError, subprocess.SubprocessError):
         return "none"
-    return out.stdout.strip() or "none"
+    return (rev + ("-dirty" if dirty else "")) if rev else "none"
 
 
 def versions() -> dict[str, str]:

@@ -78,7 +78,7 @@ def ball_pushing_pybullet(ctx: Context) -> None:
 def _validate(ctx: Context, profile: str, pushing: str, folder: str) -> dict:
     out = ctx.work / "validate"
     ctx.dribble("validate", *VALIDATION, "--profile", profile, "--pushing", pushing, "--out", out,
-                "--workers", ctx.workers, "--json")
+                "--workers", ctx.workers)
     for name in ("validation.md", "validation.csv", "summary.json"):
         ctx.publish(out / name, f"{folder}/{name}")
     for png in sorted(out.glob("scene*.png")):

@@ -29,3 +29,20 @@ def test_demo_json_and_run_folder(tmp_path):
         summary = make_reader(f).get_summary()
     topics = {c.topic for c in summary.channels.values()}
     assert {"/sensor_frame", "/behaviour_state", "/sim/ground_truth", "/episode/result"} <= topics
+
+
+def test_demo_with_a_baseline_pushing_controller_and_jitter(tmp_path):
+    out = tmp_path / "run"
+    p = subprocess.run([sys.executable, "-m", "dribble.cli", "demo", "--json", "--seed", "4", "--pushing",
+                        "constant:60", "--jitter", "--no-record", "--out", str(out)],
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr[-2000:]
+    result = json.loads(p.stdout)
+    assert result["pushing"] == "constant" and result["success"] is True
+    assert result["t_walk_matched_s"] is not None and 0.0 < result["t_walk_matched_s"] < result["t_walk_s"]
+    meta = json.loads((out / "meta.json").read_text())
+    start = meta["scene_spec"]
+    assert (start["robot_x_mm"], start["ball_y_mm"]) != (-300.0, 0.0)       # jittered start
+    bad = subprocess.run([sys.executable, "-m", "dribble.cli", "demo", "--pushing", "fast", "--out", str(out)],
+                         capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "--pushing 'fast'" in bad.stderr and "Traceback" not in bad.stderr

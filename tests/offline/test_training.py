@@ -60,7 +60,20 @@ def test_train_cli_writes_results(tmp_path, overlay):
         assert run_complete(out / combo / "run00") and run_complete(out / combo / "run01")
     assert (out / "learning_curves.png").stat().st_size > 10_000
     assert (out / "policy_M1-R1.png").is_file()
-    assert "| M2-R1 | 2 | 4 |" in (out / "results.md").read_text()
+    md = (out / "results.md").read_text()
+    assert "| M2-R1 | 2 | 4 |" in md
+    # the constant-speed sweep ran on the same seeds, and the report sets the learned policies against the best
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(summary["baselines"]) == {f"constant-{v}" for v in (20, 40, 60, 80, 100)}
+    assert summary["best_constant"] in summary["baselines"] and "(best)" in md and "p (Welch)" not in md
+    assert "eval_fitness" in summary["combos"]["M1-R1"]["vs_best_constant"]
+    for k in range(2):
+        learned = [r["seed"] for r in csv.DictReader(open(out / "M1-R1" / f"run0{k}" / "eval.csv"))]
+        const = [r["seed"] for r in csv.DictReader(open(out / "baselines" / "constant-60" / f"run0{k}" / "eval.csv"))]
+        assert learned == const and len(learned) == 10
+        final = [r["seed"] for r in csv.DictReader(open(out / "baselines" / "constant-60" / f"run0{k}" / "final.csv"))]
+        trained = [r["seed"] for r in csv.DictReader(open(out / "M1-R1" / f"run0{k}" / "episodes.csv"))]
+        assert final == trained[-1:]                             # the last 10 % (here one) of the training seeds
 
 
 @pytest.mark.parametrize("sim", ["kinematic", "pybullet"])

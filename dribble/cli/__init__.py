@@ -32,6 +32,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "dribble.cli.calibrate_cmd",
     "dribble.cli.tune_compensation_cmd",
     "dribble.cli.fuzz_cmd",
+    "dribble.cli.results_cmd",
 )
 
 

@@ -9,9 +9,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from behaviour.dribbling_cognition import create_cognition
 from dribble.core.configloader import flatten
 from dribble.robot.configuration import load_settings
+from dribble.robot.stack import build_cognition
 from sim_backend.backend import PybulletBackend
 from sim_backend.placement import Scene
 
@@ -39,7 +39,7 @@ def test_simulator_camera_world_model_and_head_control_use_the_same_ball(name):
     profile = settings.ball.selected
     r_mm = profile.radius_mm
     # world model and head control
-    cog = create_cognition(settings)
+    cog = build_cognition(settings, provider="dribbling")
     assert cog.head.ball_radius_mm == r_mm
     assert cog.ball_filter.deceleration == pytest.approx(profile.rolling_deceleration_mm_s2)
     assert cog.lookahead.friction == pytest.approx(profile.rolling_deceleration_mm_s2)

@@ -33,3 +33,62 @@ def add_json_argument(parser: argparse.ArgumentParser) -> None:
 def print_json(obj: Any) -> None:
     sys.stdout.write(json.dumps(obj, sort_keys=True, allow_nan=False) + "\n")
     sys.stdout.flush()
+
+
+#: options that choose where the units of a sweep run; they never change a result, so the command recorded in
+#: result files leaves them out (the same sweep gives the same bytes on every executor and worker count)
+EXECUTOR_OPTIONS = ("--executor", "--ray-address", "--retries", "--workers")
+
+
+def add_executor_arguments(parser: argparse.ArgumentParser, workers_default: int,
+                           workers_help: str = "worker processes (local executor) or CPUs of the local Ray") -> None:
+    g = parser.add_argument_group("executor (where the runs go; the result files are the same on every executor)")
+    g.add_argument("--workers", type=int, default=workers_default,
+                   help=f"{workers_help} (default {workers_default})")
+    g.add_argument("--executor", choices=("local", "ray"), default="local",
+                   help="local: worker processes of this machine (default); ray: each unit of work is a Ray task "
+                        "(pip install 'nao-dribble[cluster]')")
+    g.add_argument("--ray-address", metavar="HOST:PORT",
+                   help="join the Ray cluster whose head is at HOST:PORT (default with --executor ray: start a Ray "
+                        "of --workers CPUs on this machine, loopback only, for this command)")
+    g.add_argument("--retries", type=int, default=2, metavar="N",
+                   help="run a failing unit (an exception, or its worker died) again up to N times (default 2); "
+                        "errors of the input are not retried")
+
+
+def executor_from_args(args: argparse.Namespace, progress: bool = True):
+    """The executor of `add_executor_arguments` (not started yet: a Ray starts with the first map)."""
+    from dribble.core.errors import DribbleError
+    from dribble.offline.executor import RetryPolicy, make_executor
+    if args.workers < 1:
+        raise DribbleError(f"--workers must be at least 1, got {args.workers}")
+    if args.retries < 0:
+        raise DribbleError(f"--retries must be >= 0, got {args.retries}")
+    if args.ray_address is not None and args.executor != "ray":
+        raise DribbleError("--ray-address is only for --executor ray")
+    return make_executor(args.executor, args.workers, address=args.ray_address,
+                         policy=RetryPolicy(retries=args.retries, no_retry=(DribbleError,)), progress=progress)
+
+
+def executor_argv(args: argparse.Namespace) -> list[str]:
+    """The executor options of `args` as command-line words (to pass them on to a sub-command)."""
+    out = ["--workers", str(args.workers), "--executor", args.executor, "--retries", str(args.retries)]
+    if args.ray_address is not None:
+        out += ["--ray-address", args.ray_address]
+    return out
+
+
+def result_command(argv: list[str]) -> str:
+    """`dribble ARGV` for a result file: shell-quoted, without the executor options (EXECUTOR_OPTIONS)."""
+    import shlex
+    words, skip = [], False
+    for a in argv:
+        if skip:
+            skip = False
+            continue
+        name = a.split("=", 1)[0]
+        if name in EXECUTOR_OPTIONS:
+            skip = "=" not in a
+            continue
+        words.append(a)
+    return "dribble " + " ".join(shlex.quote(w) for w in words)

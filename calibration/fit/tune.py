@@ -5,7 +5,8 @@ measured step: the simulator plays the calibration fitted from the robot's logs,
 and each FLC gain scale of a grid (vy and vθ scaled together, `flc.vy_gain_scale` = `flc.vtheta_gain_scale`) is
 run on the scenes. The scale with the shortest mean dribbling time (a failed run counts as its time plus a
 penalty) is written into a copy of the calibration, with every candidate's figure in its provenance.
-Each candidate is a `dribble validate` run folder, so finished runs are kept: interruptible and resumable.
+Each candidate is a `dribble validate` run folder, so finished runs are kept: interruptible and resumable (on
+either executor: the runs of all candidates are one sweep of units, dribble/offline/executor).
 The tuning never sees the robot itself, only the calibration fitted from its logs.
 """
 
@@ -73,30 +74,39 @@ def objective(runs: list[dict], penalty_s: float) -> float:
     return statistics.fmean(r["time_s"] + (0.0 if r["success"] else penalty_s) for r in runs)
 
 
-def tune(spec: TuneSpec, workers: int, progress: bool = True) -> dict:
-    """Run every candidate (resuming finished runs) and return the per-candidate figures and the best gain."""
+def tune(spec: TuneSpec, executor, progress: bool = True) -> dict:
+    """Run every candidate (resuming finished runs) and return the per-candidate figures and the best gain.
+
+    The runs of all candidates are one sweep on `executor` (dribble/offline/executor): each run is a unit of work,
+    so the candidates run side by side on every worker."""
     from calibration.play.profile import profile_overlay
-    from dribble.offline.validation import ValidateSpec, load_runs, validate
+    from dribble.offline.validation import ValidateSpec, load_runs, run_sweep, summarise
 
     spec.check()
     out = Path(spec.out)
     cal_path = Path(spec.calibration).resolve()
     data = calibration_section(cal_path)
     played = str(profile_overlay(cal_path))  # the simulator plays the fitted calibration
-    candidates = []
-    for k, gain in enumerate(spec.gains):
+    vspecs = []
+    for gain in spec.gains:
         name = candidate_name(gain)
         cand = out / "candidates" / f"{name}.yaml"
         write_calibration_file(cand, f"# Candidate of dribble tune-compensation (FLC gain scale {gain}); do not "
                                      "edit.\n", calibration_with_gain(data, gain))
         # the candidate calibration is the behaviour's robot calibration (compensated); the simulator plays `played`
-        vspec = ValidateSpec(scenes=spec.scenes, runs=spec.runs, seed=spec.seed, out=str(out / name),
-                             profile_overlays=(played,), config=(str(cand.resolve()),), walks=False)
-        if progress:
-            sys.stderr.write(f"tune-compensation: candidate {k + 1}/{len(spec.gains)}: FLC gain scale {gain}\n")
-        summary = validate(vspec, workers, progress=progress)
+        vspecs.append(ValidateSpec(scenes=spec.scenes, runs=spec.runs, seed=spec.seed, out=str(out / name),
+                                   profile_overlays=(played,), config=(str(cand.resolve()),), walks=False))
+    if progress:
+        sys.stderr.write(f"tune-compensation: {len(spec.gains)} candidates (FLC gain scales "
+                         f"{', '.join(f'{g:g}' for g in spec.gains)}) x {len(spec.scenes)} scenes x {spec.runs} "
+                         "runs\n")
+    run_sweep(vspecs, executor)
+    candidates = []
+    for gain, vspec in zip(spec.gains, vspecs):
+        scenes_file = vspec.scene_file()
+        summary = summarise(vspec, [scenes_file.scene_name(s) for s in vspec.scenes])
         label = vspec.pushing[0].label
-        runs = [r for scene in summary["scenes"] for r in load_runs(out / name, label, scene, vspec.seeds)]
+        runs = [r for scene in summary["scenes"] for r in load_runs(Path(vspec.out), label, scene, vspec.seeds)]
         entry = {"gain": gain, "objective_s": objective(runs, spec.failure_penalty_s),
                  "runs": len(runs), "failures": sum(not r["success"] for r in runs),
                  "scenes": {s: {"t_f_mean_s": e["controllers"][label]["t_f_s"]["mean"],

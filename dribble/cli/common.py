@@ -35,11 +35,6 @@ def print_json(obj: Any) -> None:
     sys.stdout.flush()
 
 
-#: options that choose where the units of a sweep run; they never change a result, so the command recorded in
-#: result files leaves them out (the same sweep gives the same bytes on every executor and worker count)
-EXECUTOR_OPTIONS = ("--executor", "--ray-address", "--retries", "--workers")
-
-
 def add_executor_arguments(parser: argparse.ArgumentParser, workers_default: int,
                            workers_help: str = "worker processes (local executor) or CPUs of the local Ray") -> None:
     g = parser.add_argument_group("executor (where the runs go; the result files are the same on every executor)")
@@ -66,29 +61,25 @@ def executor_from_args(args: argparse.Namespace, progress: bool = True):
         raise DribbleError(f"--retries must be >= 0, got {args.retries}")
     if args.ray_address is not None and args.executor != "ray":
         raise DribbleError("--ray-address is only for --executor ray")
+    if args.executor == "ray":
+        from dribble.offline.executor.ray_backend import check_ray_installed
+        check_ray_installed()   # one clear error now, before any work
     return make_executor(args.executor, args.workers, address=args.ray_address,
                          policy=RetryPolicy(retries=args.retries, no_retry=(DribbleError,)), progress=progress)
 
 
 def executor_argv(args: argparse.Namespace) -> list[str]:
-    """The executor options of `args` as command-line words (to pass them on to a sub-command)."""
-    out = ["--workers", str(args.workers), "--executor", args.executor, "--retries", str(args.retries)]
+    """--executor, --retries and --ray-address of `args` as command-line words (to pass them on to a sweep command;
+    --workers apart)."""
+    out = ["--executor", args.executor, "--retries", str(args.retries)]
     if args.ray_address is not None:
         out += ["--ray-address", args.ray_address]
     return out
 
 
 def result_command(argv: list[str]) -> str:
-    """`dribble ARGV` for a result file: shell-quoted, without the executor options (EXECUTOR_OPTIONS)."""
+    """`dribble ARGV` for a result file: shell-quoted, without the executor options (they never change a result)."""
     import shlex
-    words, skip = [], False
-    for a in argv:
-        if skip:
-            skip = False
-            continue
-        name = a.split("=", 1)[0]
-        if name in EXECUTOR_OPTIONS:
-            skip = "=" not in a
-            continue
-        words.append(a)
-    return "dribble " + " ".join(shlex.quote(w) for w in words)
+
+    from dribble.offline.executor import without_executor_options
+    return "dribble " + " ".join(shlex.quote(w) for w in without_executor_options(argv))

@@ -6,10 +6,16 @@ from __future__ import annotations
 
 import argparse
 import os
-import shlex
 import sys
 
-from dribble.cli.common import add_json_argument, print_json
+from dribble.cli.common import (
+    add_executor_arguments,
+    add_json_argument,
+    executor_argv,
+    executor_from_args,
+    print_json,
+    result_command,
+)
 from dribble.core.errors import DribbleError
 
 
@@ -24,7 +30,8 @@ def register(sub) -> None:
     p.add_argument("--skip", action="append", metavar="NAME", help="leave these targets out (repeatable)")
     p.add_argument("--no-pybullet", action="store_true", help="only the targets that do not need pybullet")
     p.add_argument("--force", action="store_true", help="re-make targets already made at this revision")
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="parallel processes per command")
+    add_executor_arguments(p, os.cpu_count() or 1, "parallel processes per command (local executor) or CPUs of "
+                                                   "each command's local Ray")
     add_json_argument(p)
     p.set_defaults(handler=run)
 
@@ -36,8 +43,7 @@ def _names(values) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     from dribble.offline.results.campaign import listing, load_targets
     from dribble.offline.results.campaign import run as run_campaign
-    if args.workers < 1:
-        raise DribbleError("--workers must be at least 1")
+    executor_from_args(args)   # bad executor options: one clear error now (the sweeps get them passed on)
     targets = load_targets()
     if args.list:
         info = listing()
@@ -64,10 +70,10 @@ def run(args: argparse.Namespace) -> int:
     names = [n for n in names if n not in set(_names(args.skip))]
     if args.no_pybullet:
         names = [n for n in names if not targets[n].pybullet]
-    invocation = "dribble " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:2] == ["results"] \
-        else "dribble results"
+    invocation = result_command(sys.argv[1:]) if sys.argv[1:2] == ["results"] else "dribble results"
     try:
-        report = run_campaign(names, args.workers, force=args.force, invocation=invocation)
+        report = run_campaign(names, args.workers, force=args.force, invocation=invocation,
+                              executor=tuple(executor_argv(args)))
     except KeyboardInterrupt:
         print("dribble results: interrupted; finished targets and runs are kept (call again to resume)",
               file=sys.stderr)

@@ -4,18 +4,25 @@ from __future__ import annotations
 
 import argparse
 import os
-import shlex
 import sys
 from pathlib import Path
 
-from dribble.cli.common import add_config_arguments, add_json_argument, print_json
+from dribble.cli.common import (
+    add_config_arguments,
+    add_executor_arguments,
+    add_json_argument,
+    executor_from_args,
+    print_json,
+    result_command,
+)
 from dribble.core.errors import DribbleError
 
 
 def register(sub) -> None:
     p = sub.add_parser("train", help="train the ball-pushing agent (SARSA(lambda), models M1/M2, rewards R1/R2)",
-                       description="K independent runs of N episodes of the 1-D ball-pushing task (scene 1), spread "
-                                   "over the cores; each finished run is saved at once (interrupt and call again "
+                       description="K independent runs of N episodes of the 1-D ball-pushing task (scene 1), each a "
+                                   "unit of work on the executor (--executor local: this machine's cores; ray: a Ray "
+                                   "cluster); each finished run is saved at once (interrupt and call again "
                                    "to resume). Writes per-episode CSV, Q-tables (.npz), learning curves with 95%% "
                                    "confidence intervals and a results file.")
     p.add_argument("--model", choices=("M1", "M2"), default="M1")
@@ -26,7 +33,6 @@ def register(sub) -> None:
     p.add_argument("--sim", choices=("kinematic", "pybullet"), default="kinematic")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", type=Path, required=True, metavar="DIR")
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="parallel processes (default: cores)")
     p.add_argument("--timeout-s", type=float, help="episode timeout (s; default: the scene's timeout_s)")
     p.add_argument("--eval-episodes", type=int, metavar="N",
                    help="greedy evaluation episodes per run on held-out seeds (default: training.yaml evaluation)")
@@ -38,6 +44,7 @@ def register(sub) -> None:
                    help="skip the constant-speed baselines (training.yaml baselines) on the same seeds")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     add_config_arguments(p)
+    add_executor_arguments(p, os.cpu_count() or 1)
     add_json_argument(p)
     p.set_defaults(handler=run)
 
@@ -64,12 +71,13 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_baselines:
         jobs += baselines_for(specs[0], load_training_setup().baselines.constant_vx_mm_s)
     try:
-        done = train(jobs, args.workers, show_progress=not args.no_progress and not args.json)
+        with executor_from_args(args, progress=not args.no_progress and not args.json) as executor:
+            done = train(jobs, executor)
     except KeyboardInterrupt:
         print("dribble train: interrupted; finished runs are kept in "
-              f"{args.out} (call again to resume)", file=sys.stderr)
+              f"{args.out} (call again, with either executor, to resume)", file=sys.stderr)
         return 130
-    command = "dribble " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    command = result_command(sys.argv[1:])
     summary = write_report(args.out, [s.combo for s in specs], command)
     if args.json:
         print_json({"out": str(args.out), "runs_trained_now": len(done), "summary": summary})

@@ -8,7 +8,7 @@ import os
 import sys
 from pathlib import Path
 
-from dribble.cli.common import add_json_argument, print_json
+from dribble.cli.common import add_executor_arguments, add_json_argument, executor_from_args, print_json
 from dribble.core.errors import DribbleError
 
 
@@ -39,7 +39,7 @@ def register(sub) -> None:
                    help="seed block: run i uses noise seed SEED*1000+i (default 7: not the validation seeds)")
     p.add_argument("--failure-penalty-s", type=float, default=60.0, help="added to the time of a failed run")
     p.add_argument("--out", type=Path, metavar="DIR", help="run folder (default runs/tune_compensation/<output>)")
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    add_executor_arguments(p, os.cpu_count() or 1)
     add_json_argument(p)
     p.set_defaults(handler=run)
 
@@ -53,10 +53,11 @@ def run(args: argparse.Namespace) -> int:
                     scenes=tuple(s.strip() for s in args.scenes.split(",") if s.strip()), runs=args.runs,
                     seed=args.seed, out=str(out), failure_penalty_s=args.failure_penalty_s)
     try:
-        result = tune(spec, args.workers, progress=not args.json)
+        with executor_from_args(args, progress=not args.json) as executor:
+            result = tune(spec, executor, progress=not args.json)
     except KeyboardInterrupt:
-        print(f"dribble tune-compensation: interrupted; finished runs are kept in {out} (call again to resume)",
-              file=sys.stderr)
+        print(f"dribble tune-compensation: interrupted; finished runs are kept in {out} (call again, with either "
+              "executor, to resume)", file=sys.stderr)
         return 130
     path = write_tuned_calibration(spec, result, args.output)
     if args.json:

@@ -13,7 +13,14 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from dribble.cli.common import add_config_arguments, add_json_argument, load_from_args, print_json
+from dribble.cli.common import (
+    add_config_arguments,
+    add_executor_arguments,
+    add_json_argument,
+    executor_from_args,
+    load_from_args,
+    print_json,
+)
 from dribble.core.errors import ConfigError, DribbleError
 from dribble.core.provenance import REPO_ROOT, git_revision
 
@@ -38,7 +45,6 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="random held-out scenes besides the three Fig. 3 scenes (default 6)")
     p.add_argument("--pybullet-heldout", type=int, metavar="N",
                    help="random held-out scenes in pybullet (default: all of --heldout; the first N of them)")
-    p.add_argument("--workers", type=int, default=2, help="DE worker processes (default 2)")
     p.add_argument("--popsize", type=int, help="override the DE popsize of behaviour/tuning.yaml")
     p.add_argument("--checkpoint", type=Path, metavar="FILE.npz",
                    help="per-generation checkpoint (default: FILE with .ckpt.npz)")
@@ -46,6 +52,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--tuning", type=Path, metavar="FILE", help="tuning setup (default behaviour/tuning.yaml)")
     p.add_argument("--kinematic", type=Path, metavar="FILE", help="kinematic model (default behaviour/kinematic.yaml)")
     add_config_arguments(p)
+    add_executor_arguments(p, 2, "DE worker processes (local executor) or CPUs of the local Ray; the tuning is "
+                                 "the same for every count")
     add_json_argument(p)
     p.set_defaults(handler=run)
 
@@ -77,7 +85,7 @@ def _check_args(args: argparse.Namespace) -> None:
         if missing:
             raise DribbleError(f"{', '.join(missing)} {'is' if len(missing) == 1 else 'are'} required "
                                f"(unless --compare-only)")
-    for name in ("scenes", "generations", "workers"):
+    for name in ("scenes", "generations"):
         v = getattr(args, name)
         if v is not None and v < 1:
             raise DribbleError(f"--{name} must be at least 1, got {v}")
@@ -207,8 +215,9 @@ def run(args: argparse.Namespace) -> int:
         checkpoint.parent.mkdir(parents=True, exist_ok=True)
         header = {"scenes": args.scenes, "popsize": de.popsize, "kinematic": str(kin_file)}
         sys.stdout.flush()
-        res = tune(fitness, args.generations, seed, de, workers=args.workers, checkpoint=checkpoint,
-                   resume=args.resume, header=header, progress=sys.stderr)
+        with executor_from_args(args) as executor:
+            res = tune(fitness, args.generations, seed, de, executor=executor, checkpoint=checkpoint,
+                       resume=args.resume, header=header, progress=sys.stderr)
         if res.interrupted:
             print(f"tune-flc: interrupted after {res.generations} finished generations; they are in {checkpoint} "
                   f"(continue with --resume)", file=sys.stderr)
@@ -216,8 +225,8 @@ def run(args: argparse.Namespace) -> int:
         values = res.layout.to_values(res.best_x)
         command = _command(args, (("scenes", args.scenes), ("generations", args.generations), ("seed", seed),
                                   ("out", args.out), ("report", args.report), ("heldout", args.heldout),
-                                  ("pybullet-heldout", args.pybullet_heldout), ("workers", args.workers),
-                                  ("popsize", args.popsize), ("checkpoint", args.checkpoint),
+                                  ("pybullet-heldout", args.pybullet_heldout), ("popsize", args.popsize),
+                                  ("checkpoint", args.checkpoint),
                                   ("tuning", args.tuning), ("kinematic", args.kinematic)))
         write_tuned_parameters(args.out, values, {
             "seed": seed, "scenes": args.scenes, "scene_seed": seed, "generations": res.generations,

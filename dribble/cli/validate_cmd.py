@@ -5,11 +5,17 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
-import shlex
 import sys
 from pathlib import Path
 
-from dribble.cli.common import add_config_arguments, add_json_argument, print_json
+from dribble.cli.common import (
+    add_config_arguments,
+    add_executor_arguments,
+    add_json_argument,
+    executor_from_args,
+    print_json,
+    result_command,
+)
 from dribble.core.errors import DribbleError
 
 
@@ -38,9 +44,9 @@ def register(sub) -> None:
                         "developing aim_depth_mm, block 7 by tune-compensation)")
     p.add_argument("--no-jitter", action="store_true", help="start every run from the scene's exact start")
     p.add_argument("--out", type=Path, metavar="DIR", help="output folder (default runs/validate/<profile>)")
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     p.add_argument("--record", action="store_true", help="write an MCAP log of every run to OUT/logs/")
     add_config_arguments(p)
+    add_executor_arguments(p, os.cpu_count() or 1)
     add_json_argument(p)
     p.set_defaults(handler=run)
 
@@ -67,12 +73,13 @@ def run(args: argparse.Namespace) -> int:
         spec = dataclasses.replace(spec, pushing=(parse_pushing_list([d.pushing])[0] if d.pushing != "constant"
                                                   else PushingChoice("constant", vx_mm_s=d.constant_vx_mm_s),))
     try:
-        summary = validate(spec, args.workers, progress=not args.json)
+        with executor_from_args(args, progress=not args.json) as executor:
+            summary = validate(spec, executor)
     except KeyboardInterrupt:
-        print(f"dribble validate: interrupted; finished runs are kept in {out} (call again to resume)",
-              file=sys.stderr)
+        print(f"dribble validate: interrupted; finished runs are kept in {out} (call again, with either "
+              "executor, to resume)", file=sys.stderr)
         return 130
-    command = "dribble " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    command = result_command(sys.argv[1:])
     write_outputs(spec, summary, profile, command)
     if args.json:
         print_json({"profile": profile, "out": str(out), **table_for_json(summary)})

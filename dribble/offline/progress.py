@@ -58,6 +58,8 @@ class Progress:
             return  # nothing new (on a terminal the clock still ticks)
         if not force and n < self.total and now - self._last_draw < self.interval_s:
             return
+        if not self.tty and n == 0 and not force:
+            return  # a log gets lines of progress, not of a start
         self._last_draw, self._drawn_n = now, n
         el = now - self.t0
         eta = f", ~{el / n * (self.total - n):.0f} s left" if 0 < n < self.total else ""

@@ -14,18 +14,19 @@ the scene jittered by that seed (scenes.yaml `jitter`, `--no-jitter` to switch o
 same seed and start, and all pushing controllers see the same starts and seeds. Seed blocks used elsewhere, so not
 for reporting: block 0 was used while `behaviour.aim_depth_mm` was chosen, block 7 by `dribble tune-compensation`.
 
-Resumable: runs go to worker processes; each finished run is written at once to
-`OUT/<controller>/runs/<scene>-<seed>.json` and each reference walk to `OUT/walk/<scene>-<seed>.json`; a second
-call with the same OUT skips them.
+Resumable: runs are units of work on an executor (dribble/offline/executor: worker processes of this machine, or
+Ray tasks); each finished run comes back to this process, which writes it at once to
+`OUT/<controller>/runs/<scene>-<seed>.json` (its wall-clock figures to `OUT/<controller>/timing/`, its log with
+`--record` to `OUT/<controller>/logs/`) and each reference walk to `OUT/walk/<scene>-<seed>.json`; a second call
+with the same OUT, on either executor, skips them. The run files are the same bytes on every executor.
 """
 
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 import math
-import sys
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
@@ -85,11 +86,28 @@ def walk_path(out: Path, scene: str, seed: int) -> Path:
     return out / "walk" / f"{scene}-{seed:06d}.json"
 
 
-def _write_atomic(path: Path, data: dict) -> None:
+def timing_path(out: Path, label: str, scene: str, seed: int) -> Path:
+    """Wall-clock figures of a run (wall time, motion-loop timing): beside the results, not in them, so the result
+    files of a sweep are the same bytes on every executor and machine."""
+    return out / label / "timing" / f"{scene}-{seed:06d}.json"
+
+
+def log_path(out: Path, label: str, scene: str, seed: int) -> Path:
+    return out / label / "logs" / f"{scene}-{seed:06d}.mcap"
+
+
+def _write_atomic(path: Path, data: dict | bytes) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".partial")
-    tmp.write_text(json.dumps(data))
+    if isinstance(data, bytes):
+        tmp.write_bytes(data)
+    else:
+        tmp.write_text(json.dumps(data))
     tmp.replace(path)
+
+
+#: fields of a scene result that are wall-clock measurements, not results (they go to timing_path)
+TIMING_FIELDS = ("wall_s", "motion_timing")
 
 
 def _settings(spec: ValidateSpec, choice: Optional[PushingChoice]):
@@ -98,102 +116,150 @@ def _settings(spec: ValidateSpec, choice: Optional[PushingChoice]):
     return simulation_settings(choice.apply(s) if choice is not None else s)
 
 
-def _runner(spec: ValidateSpec, choice: PushingChoice):
-    """The worker's scene runner for `choice` (one simulator world per worker: switching closes the other)."""
-    from dribble.offline.scenes.runner import SceneRunner
-    key = ("dribble", choice.label)
+class ValidationUnits:
+    """What the runs of one ValidateSpec need, loaded by the driver: the simulator settings of every pushing
+    controller and of the reference walks, and the scenes. Workers get this, never a path: the configuration
+    files, profiles and scenes file exist on the driver's machine only."""
+
+    def __init__(self, spec: ValidateSpec):
+        self.scenes = spec.scene_file()
+        self.settings = {c.label: _settings(spec, c) for c in spec.pushing}
+        self.walk_settings = _settings(spec, None) if spec.walks else None
+        self.pushing = {c.label: c.spec for c in spec.pushing}
+        self.record = spec.record
+        #: worker-side caches (a simulator world per worker) are keyed by this, so a worker that ran another
+        #: spec's units (tune-compensation's candidates share the workers) never reuses a world of other settings
+        self.key = hashlib.sha256(repr((self.scenes, self.settings, self.walk_settings)).encode()).hexdigest()[:16]
+
+
+class ValidationSweep:
+    """The unit function of a sweep over one or more specs: item (part, kind, label, scene, seed, start) → the
+    run's data, returned to the driver (which writes every file)."""
+
+    def __init__(self, parts: list[ValidationUnits]):
+        self.parts = tuple(parts)
+
+    def __call__(self, item: tuple) -> dict:
+        part, kind, label, scene, seed, start = item
+        units = self.parts[part]
+        if kind == "walk":
+            w = _cached(("walk", units.key, ""), lambda: _new_walker(units)).walk(start, seed)
+            return {"kind": "walk", "data": {"scene": scene, "seed": seed, **w.as_dict(), "start": start.__dict__}}
+        return _dribble(units, label, scene, seed, start)
+
+
+def _cached(key: tuple, make):
+    """The worker's simulator world for `key` (one per worker process: a new one closes the other)."""
     if key not in _WORKER:
-        for k in [k for k in _WORKER if k[0] in ("dribble", "walk")]:
+        for k in list(_WORKER):
             _WORKER.pop(k).close()
-        _WORKER[key] = SceneRunner(_settings(spec, choice), spec.scene_file())
+        _WORKER[key] = make()
     return _WORKER[key]
 
 
-def _walker(spec: ValidateSpec):
+def _new_walker(units: ValidationUnits):
     from dribble.offline.scenes.reference_walk import ReferenceWalker
-    key = ("walk", "")
-    if key not in _WORKER:
-        for k in [k for k in _WORKER if k[0] in ("dribble", "walk")]:
-            _WORKER.pop(k).close()
-        _WORKER[key] = ReferenceWalker(_settings(spec, None), spec.scene_file().reference_walk.lead_mm)
-    return _WORKER[key]
+    return ReferenceWalker(units.walk_settings, units.scenes.reference_walk.lead_mm)
 
 
-def _worker_job(args) -> dict:
-    kind, spec, choice, scene, seed = args
-    start = spec.start(scene, seed)
-    if kind == "walk":
-        w = _walker(spec).walk(start, seed)
-        data = {"scene": scene, "seed": seed, **w.as_dict(), "start": start.__dict__}
-        _write_atomic(walk_path(Path(spec.out), scene, seed), data)
-        return {"kind": "walk", **data}
-    from dribble.offline.scenes.runner import episode_summary, make_recorder, record_runs, result_dict
-    runner = _runner(spec, choice)
-    recorder = None
-    if spec.record:
-        logs = Path(spec.out) / choice.label / "logs"
-        logs.mkdir(parents=True, exist_ok=True)
-        recorder = make_recorder(logs / f"{scene}-{seed:06d}.mcap", runner.session.settings, seed, scene)
-        record_runs(runner, recorder)
-    try:
-        r = runner.run(scene, seed, start)
+def _dribble(units: ValidationUnits, label: str, scene: str, seed: int, start) -> dict:
+    import tempfile
+
+    from dribble.offline.scenes.runner import SceneRunner, episode_summary, make_recorder, record_runs, result_dict
+    runner = _cached(("dribble", units.key, label), lambda: SceneRunner(units.settings[label], units.scenes))
+    recorder, log = None, None
+    with tempfile.TemporaryDirectory(prefix="dribble-validate-") as tmp:
+        if units.record:   # written here, sent back: the driver writes it into OUT
+            recorder = make_recorder(Path(tmp) / "run.mcap", runner.session.settings, seed, scene)
+            record_runs(runner, recorder)
+        try:
+            r = runner.run(scene, seed, start)
+            if recorder is not None:
+                from dribble.core.topics import EPISODE_TOPIC
+                recorder.record(EPISODE_TOPIC, episode_summary(r, runner.field))
+        finally:
+            if recorder is not None:
+                record_runs(runner, None)
+                recorder.close()
         if recorder is not None:
-            from dribble.core.topics import EPISODE_TOPIC
-            recorder.record(EPISODE_TOPIC, episode_summary(r, runner.field))
-    finally:
-        if recorder is not None:
-            record_runs(runner, None)
-            recorder.close()
-    data = {**result_dict(r), "pushing": choice.spec, "robot_path": r.robot_path, "ball_path": r.ball_path}
-    _write_atomic(run_path(Path(spec.out), choice.label, r.scene, seed), data)
-    return {"kind": "dribble", **data}
+            log = (Path(tmp) / "run.mcap").read_bytes()
+    res = result_dict(r)
+    timing = {k: res.pop(k) for k in TIMING_FIELDS}
+    data = {**res, "pushing": units.pushing[label], "robot_path": r.robot_path, "ball_path": r.ball_path}
+    return {"kind": "dribble", "label": label, "data": data, "timing": timing, "log": log}
 
 
 def jobs(spec: ValidateSpec, names: list[str]) -> list[tuple]:
-    """The runs still missing: reference walks first, then the dribbles controller by controller."""
+    """The runs still missing, (kind, label, scene, seed): reference walks first, then the dribbles controller by
+    controller."""
     out = Path(spec.out)
-    todo = [("walk", spec, None, n, s) for n in names for s in spec.seeds
-            if spec.walks and not walk_path(out, n, s).is_file()]
-    todo += [("dribble", spec, c, n, s) for c in spec.pushing for n in names for s in spec.seeds
+    todo = [("walk", "", n, s) for n in names for s in spec.seeds if spec.walks and not walk_path(out, n, s).is_file()]
+    todo += [("dribble", c.label, n, s) for c in spec.pushing for n in names for s in spec.seeds
              if not run_path(out, c.label, n, s).is_file()]
     return todo
 
 
-def validate(spec: ValidateSpec, workers: int, progress: bool = True) -> dict:
-    import multiprocessing as mp
-
+def check_spec(spec: ValidateSpec) -> list[str]:
+    """Bad input is one clear error now, before any run: unknown scene, configuration, profile, policy file.
+    Returns the scene names."""
+    from dribble.robot.stack import build_push_controller
     scenes_file = spec.scene_file()
     for s in spec.scenes:
-        scenes_file.scene(s)  # unknown scene: clear error now
-    names = [scenes_file.scene_name(s) for s in spec.scenes]
-    settings = spec.load().settings   # bad configuration or profile: clear error now
+        scenes_file.scene(s)
+    settings = spec.load().settings
     for c in spec.pushing:
-        from dribble.robot.stack import build_push_controller
-        build_push_controller(c.apply(settings))   # a missing policy file: clear error now
-    out = Path(spec.out)
-    out.mkdir(parents=True, exist_ok=True)
-    todo = jobs(spec, names)
-    ctx = mp.get_context("spawn")
-    t0 = time.perf_counter()
-    done = 0
-    if todo:
-        with ctx.Pool(max(1, min(workers, len(todo)))) as pool:
-            try:
-                for r in pool.imap(_worker_job, todo):
-                    done += 1
-                    if progress:
-                        el = time.perf_counter() - t0
-                        what = (f"reference walk {r['scene']} seed {r['seed']}: {r['reason']} "
-                                f"{r['t_walk_s']:.1f} s" if r["kind"] == "walk" else
-                                f"{r['pushing']} {r['scene']} seed {r['seed']}: "
-                                f"{'goal' if r['success'] else r['reason']} in {r['time_s']:.1f} s")
-                        bar = "#" * int(30 * done / len(todo))
-                        sys.stderr.write(f"validate [{bar:<30s}] {done}/{len(todo)} ({what}), {el:.0f} s elapsed, "
-                                         f"~{el / done * (len(todo) - done):.0f} s left\n")
-            except KeyboardInterrupt:
-                pool.terminate()
-                raise
-    return summarise(spec, names)
+        build_push_controller(c.apply(settings))
+    return [scenes_file.scene_name(s) for s in spec.scenes]
+
+
+def _task_name(prefix: str, kind: str, label: str, scene: str, seed: int) -> str:
+    return f"{prefix}{'reference walk' if kind == 'walk' else label} {scene}-{seed:06d}"
+
+
+def _describe(name: str, r: dict) -> str:
+    d = r["data"]
+    if r["kind"] == "walk":
+        return f"{name}: {d['reason']} {d['t_walk_s']:.1f} s"
+    return f"{name}: {'goal' if d['success'] else d['reason']} in {d['time_s']:.1f} s"
+
+
+def run_sweep(specs: list[ValidateSpec], executor) -> int:
+    """Every missing run of every spec as one sweep on `executor`; the driver writes each run's files as it comes
+    (run, timing, log), so an interrupted sweep resumes on any executor. Returns the number of runs done now."""
+    parts, items, where = [], [], []
+    names_of = [check_spec(spec) for spec in specs]
+    for i, (spec, names) in enumerate(zip(specs, names_of)):
+        Path(spec.out).mkdir(parents=True, exist_ok=True)
+        todo = jobs(spec, names)
+        if not todo:
+            parts.append(None)
+            continue
+        parts.append(ValidationUnits(spec))
+        prefix = f"{Path(spec.out).name}: " if len(specs) > 1 else ""
+        for kind, label, scene, seed in todo:
+            items.append((i, kind, label, scene, seed, spec.start(scene, seed)))
+            where.append(_task_name(prefix, kind, label, scene, seed))
+    if not items:
+        return 0
+    sweep = ValidationSweep(parts)
+    for idx, r in executor.map_unordered(sweep, items, names=where, label="validate", describe=_describe):
+        i, kind, label, scene, seed, _ = items[idx]
+        out = Path(specs[i].out)
+        if kind == "walk":
+            _write_atomic(walk_path(out, scene, seed), r["data"])
+            continue
+        if r["log"] is not None:
+            _write_atomic(log_path(out, label, scene, seed), r["log"])
+        _write_atomic(timing_path(out, label, scene, seed), r["timing"])
+        _write_atomic(run_path(out, label, scene, seed), r["data"])   # last: the run counts as done
+    return len(items)
+
+
+def validate(spec: ValidateSpec, executor) -> dict:
+    """Run the missing runs of `spec` on `executor` (dribble/offline/executor) and summarise all its runs."""
+    run_sweep([spec], executor)
+    scenes_file = spec.scene_file()
+    return summarise(spec, [scenes_file.scene_name(s) for s in spec.scenes])
 
 
 # -- summary -----------------------------------------------------------------------------------------------------

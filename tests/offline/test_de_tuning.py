@@ -27,7 +27,7 @@ def test_de_small_budget_improves_on_initial_parameters(tmp_path: Path):
     fit = small_fitness()
     de = replace(SETUP.de, popsize=2)
     ck = tmp_path / "ck.npz"
-    res = tune(fit, 2, seed=3, setup=de, workers=1, checkpoint=ck, progress=None)
+    res = tune(fit, 2, seed=3, setup=de, checkpoint=ck, progress=None)
     assert res.generations == 2 and len(res.history) == 2
     assert res.best_fitness < res.initial_fitness
     assert fit(res.best_x) == pytest.approx(res.best_fitness)     # deterministic objective
@@ -37,7 +37,7 @@ def test_de_small_budget_improves_on_initial_parameters(tmp_path: Path):
     assert saved["generations"] == 2 and saved["population"].shape == (22, 11)
     with np.load(ck, allow_pickle=False) as z:
         assert set(z.files) >= {"population", "energies", "history", "header"}
-    res2 = tune(fit, 3, seed=3, setup=de, workers=1, checkpoint=ck, resume=True, progress=None)
+    res2 = tune(fit, 3, seed=3, setup=de, checkpoint=ck, resume=True, progress=None)
     assert res2.generations == 3 and res2.history[:2] == res.history
     assert res2.best_fitness <= res.best_fitness
 
@@ -68,7 +68,7 @@ def test_interrupt_keeps_finished_generations(tmp_path: Path):
     base = small_fitness(2)
     fit = _InterruptingFitness(BEH, FIELD, base.kinematic_file, base.scenes, base.seed, base.criteria)
     ck = tmp_path / "ck.npz"
-    res = tune(fit, 5, seed=1, setup=replace(SETUP.de, popsize=2), workers=1, checkpoint=ck, progress=None)
+    res = tune(fit, 5, seed=1, setup=replace(SETUP.de, popsize=2), checkpoint=ck, progress=None)
     assert res.interrupted and res.generations == 1
     assert load_checkpoint(ck)["generations"] == 1
     assert res.best_fitness == pytest.approx(min(load_checkpoint(ck)["energies"]))

@@ -7,6 +7,7 @@ import warnings
 import numpy as np
 import pytest
 
+from dribble.offline.executor import make_executor
 from dribble.offline.training.runner import TrainSpec, run_complete, train, train_one
 
 UNTUNED = None
@@ -40,14 +41,16 @@ def test_training_is_reproducible_and_resumable(tmp_path, overlay):
     a = TrainSpec(model="M2", reward="R2", episodes=6, runs=2, sim="kinematic", seed=1, out=str(tmp_path / "a"),
                   config=(overlay,))
     b = TrainSpec(**{**a.__dict__, "out": str(tmp_path / "b")})
-    train([a], workers=1, show_progress=False)
-    train([b], workers=1, show_progress=False)
+    with make_executor("local", 1, progress=False) as ex:
+        train([a], ex)
+        train([b], ex)
     for k in range(2):
         qa = np.load(a.run_dir(k) / "q_table.npz")["Q"]
         qb = np.load(b.run_dir(k) / "q_table.npz")["Q"]
         assert np.array_equal(qa, qb)
     assert run_complete(a.run_dir(1))
-    assert train([a], workers=1, show_progress=False) == []   # nothing left to do
+    with make_executor("local", 1, progress=False) as ex:
+        assert train([a], ex) == []   # nothing left to do
 
 
 def test_train_cli_writes_results(tmp_path, overlay):

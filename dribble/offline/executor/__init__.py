@@ -3,6 +3,7 @@ existing Ray cluster). The contract is in base.py; Ray is imported only by ray_b
 executor starts (the `cluster` extra: the robot install never has Ray)."""
 
 from .base import (
+    EXECUTOR_OPTIONS,
     EXECUTORS,
     WORKER_ENV,
     Executor,
@@ -10,8 +11,9 @@ from .base import (
     Failure,
     RetryPolicy,
     TaskFailed,
+    without_executor_options,
 )
 from .factory import make_executor
 
-__all__ = ["EXECUTORS", "WORKER_ENV", "Executor", "ExecutorError", "Failure", "RetryPolicy", "TaskFailed",
-           "make_executor"]
+__all__ = ["EXECUTOR_OPTIONS", "EXECUTORS", "WORKER_ENV", "Executor", "ExecutorError", "Failure", "RetryPolicy",
+           "TaskFailed", "make_executor", "without_executor_options"]

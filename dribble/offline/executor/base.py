@@ -19,8 +19,10 @@ no exception object has to travel back (only its type name, message and the plac
 
 from __future__ import annotations
 
+import copyreg
 import os
 import traceback
+import types
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import Any, Callable, Iterable, Iterator, Sequence, TextIO
@@ -35,6 +37,38 @@ WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THRE
               "NUMEXPR_NUM_THREADS": "1"}
 
 EXECUTORS = ("local", "ray")
+
+#: command-line options that choose where the units of a sweep run; they never change a result, so the commands
+#: recorded in result files leave them out (a sweep gives the same bytes on every executor and worker count)
+EXECUTOR_OPTIONS = ("--executor", "--ray-address", "--retries", "--workers")
+
+
+def without_executor_options(argv: Sequence[str]) -> list[str]:
+    """`argv` without the EXECUTOR_OPTIONS and their values (`--workers 2` and `--workers=2` alike)."""
+    out: list[str] = []
+    skip = False
+    for a in argv:
+        if skip:
+            skip = False
+        elif a.split("=", 1)[0] in EXECUTOR_OPTIONS:
+            skip = "=" not in a
+        else:
+            out.append(a)
+    return out
+
+
+def frozen_mapping(items: dict) -> types.MappingProxyType:
+    return types.MappingProxyType(items)
+
+
+def _reduce_mappingproxy(m: types.MappingProxyType):
+    return frozen_mapping, (dict(m),)
+
+
+# The configuration loader freezes mappings as MappingProxyType (dribble/core/configloader.py), which the standard
+# pickler refuses; units get the configuration the driver loaded (not the paths of its files, which a worker on
+# another machine does not have), so a frozen mapping travels as a copy and is frozen again on arrival.
+copyreg.pickle(types.MappingProxyType, _reduce_mappingproxy)
 
 
 class ExecutorError(DribbleError):

@@ -50,6 +50,13 @@ _SINGLE_MACHINE_FLAG = "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"   # "0": Ray's single
 _POLL_S = 0.5
 
 
+def check_ray_installed() -> None:
+    """ExecutorError(RAY_MISSING) unless Ray can be imported here (without importing it)."""
+    import importlib.util
+    if importlib.util.find_spec("ray") is None:
+        raise ExecutorError(RAY_MISSING)
+
+
 def import_ray():
     """The ray module, or one clear error naming the extra that installs it."""
     try:
@@ -236,6 +243,9 @@ class RayExecutor(Executor):
             self.close()
             raise
         self.startup_s = time.perf_counter() - t0
+        stream = self.stream if self.stream is not None else sys.stderr
+        stream.write(f"{self.describe()}; ready in {self.startup_s:.1f} s\n")   # where the tasks go, always said
+        stream.flush()
         return ray
 
     def _check_fingerprint(self, fingerprint: Callable[[], Any]) -> None:

@@ -3,8 +3,9 @@ scenes of the kinematic model. scipy is imported lazily (offline tool; the robot
 
 - fitness: `episodes.scene_fitness` (F = mean of t_i / ρ_0,i in s/m), every candidate on the same scenes and the
   same noise seeds;
-- `scipy.optimize.differential_evolution` with `workers` processes, a fixed `rng`, `polish=False`,
-  `updating='deferred'` (required for workers > 1);
+- `scipy.optimize.differential_evolution` with a fixed `rng`, `polish=False`, each generation's population
+  evaluated on an executor (dribble/offline/executor: worker processes or Ray tasks, scipy's map-like `workers`)
+  with `updating='deferred'`, so the tuning is the same on every executor and worker count;
 - the fuzzy sets stay ordered: every `ordered` pair of the rule bases (`lower` + `min_gap` <= `upper`, e.g. the
   centre of "γ Low" below that of "γ High") is a linear constraint of the DE (scipy's feasibility rules: an
   infeasible candidate never replaces a feasible one), so the tuned sets keep the meaning of Table 1's labels;
@@ -104,13 +105,16 @@ class ParameterLayout:
 
 
 class Fitness:
-    """Picklable objective for DE workers: holds only plain data, builds the controller in each process."""
+    """Picklable objective for DE workers: holds only plain data (the kinematic model's parameters as loaded by the
+    driver, not the path of their file), builds the controller in each process. rule_dir None: the rule bases of
+    the installed package (behaviour/flc/), found by each worker in its own install."""
 
     def __init__(self, behaviour: BehaviourSettings, field: FieldGeometry, kinematic_file: str,
-                 scenes: Sequence[KinematicScene], seed: int, criteria: AlignedCriteria, rule_dir: str = str(FLC_DIR)):
+                 scenes: Sequence[KinematicScene], seed: int, criteria: AlignedCriteria, rule_dir: str | None = None):
         self.behaviour = behaviour
         self.field = field
-        self.kinematic_file = kinematic_file
+        self.kinematic_file = str(kinematic_file)
+        self.kinematic = load_kinematic_params(kinematic_file)
         self.scenes = tuple(scenes)
         self.seed = seed
         self.criteria = criteria
@@ -124,8 +128,9 @@ class Fitness:
 
     def _parts(self) -> tuple[FuzzyController, KinematicSim, ParameterLayout]:
         if self._cache is None:
-            flc = load_fuzzy_controller(self.behaviour.limits, Path(self.rule_dir))
-            sim = KinematicSim(load_kinematic_params(self.kinematic_file))
+            rules = FLC_DIR if self.rule_dir is None else Path(self.rule_dir)
+            flc = load_fuzzy_controller(self.behaviour.limits, rules)
+            sim = KinematicSim(self.kinematic)
             self._cache = (flc, sim, ParameterLayout.of(flc))
         return self._cache
 
@@ -167,6 +172,11 @@ def load_checkpoint(path: Path) -> dict:
         raise DribbleError(f"{path}: not a tune-flc checkpoint ({exc})") from None
 
 
+def _is_terminal(stream: TextIO | None) -> bool:
+    """A bar over each generation's evaluations on a terminal; a log gets the generation lines only."""
+    return stream is not None and bool(getattr(stream, "isatty", lambda: False)())
+
+
 @dataclass
 class TuningResult:
     best_x: np.ndarray
@@ -180,10 +190,14 @@ class TuningResult:
     extra: dict = field(default_factory=dict)
 
 
-def tune(fitness: Fitness, generations: int, seed: int, setup: DESettings, workers: int = 2,
+def tune(fitness: Fitness, generations: int, seed: int, setup: DESettings, executor=None,
          checkpoint: Path | None = None, resume: bool = False, header: dict | None = None,
          progress: TextIO | None = sys.stderr) -> TuningResult:
-    """Run DE for `generations` generations in total (counting those of a resumed checkpoint)."""
+    """Run DE for `generations` generations in total (counting those of a resumed checkpoint).
+
+    executor (dribble/offline/executor): each generation's population is evaluated as units of work on it (scipy's
+    map-like `workers`, `updating='deferred'`): the result is the same on every executor and worker count. None:
+    every evaluation in this process, one after the other (`updating='immediate'`: another, equally valid, run)."""
     from scipy.optimize import differential_evolution  # lazy: offline only
 
     _, _, layout = fitness._parts()
@@ -238,7 +252,9 @@ def tune(fitness: Fitness, generations: int, seed: int, setup: DESettings, worke
                                      constraints=() if constraint is None else constraint,
                                      popsize=setup.popsize, mutation=setup.mutation,
                                      recombination=setup.recombination, rng=rng, polish=False, init=init,
-                                     workers=workers, updating="deferred" if workers != 1 else "immediate",
+                                     workers=1 if executor is None else executor.ordered_map(
+                                         "tune-flc evaluations", progress=_is_terminal(progress)),
+                                     updating="immediate" if executor is None else "deferred",
                                      callback=on_generation, tol=0.0, atol=0.0,
                                      x0=None if done else x0)
         best_x, best_f = np.asarray(res.x), float(res.fun)

@@ -80,7 +80,10 @@ def _fmt_min(m: float) -> str:
 
 
 def run(names: list[str], workers: int, force: bool = False, invocation: str = "dribble results",
-        results: Path = RESULTS_DIR, work_root: Path = WORK_DIR) -> list[dict]:
+        results: Path = RESULTS_DIR, work_root: Path = WORK_DIR, executor: tuple[str, ...] = ()) -> list[dict]:
+    """Make the targets `names` (and nothing they depend on that is not among them) in dependency order.
+
+    executor: options passed on to every sweep command (`--executor ray --ray-address HOST:PORT --retries N`)."""
     targets = load_targets()
     plan = ordered(targets, names)
     revision = code_revision()
@@ -108,7 +111,7 @@ def run(names: list[str], workers: int, force: bool = False, invocation: str = "
         work.mkdir(parents=True, exist_ok=True)
         stamp.write_text(revision + "\n")
         ctx = Context(target=t, revision=revision, date=utc_now(), workers=workers, results=results,
-                      work_root=work_root, invocation=invocation)
+                      work_root=work_root, invocation=invocation, executor=tuple(executor))
         w0 = time.perf_counter()
         t.make(ctx)
         minutes = (time.perf_counter() - w0) / 60.0

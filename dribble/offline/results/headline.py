@@ -90,7 +90,9 @@ def _train_slice(r: dict, out: Path, workers: int) -> list[float]:
     a = r["args"]
     spec = TrainSpec(model=a["model"], reward=a["reward"], episodes=a["episodes"], runs=r["m"], sim=a["sim"],
                      seed=a["seed"], out=str(out), eval_episodes=a["eval_episodes"], config=tuple(a.get("config", ())))
-    train([spec], workers=workers, show_progress=False)
+    from dribble.offline.executor import make_executor
+    with make_executor("local", workers, progress=False) as executor:
+        train([spec], executor)
     vals = []
     for k in range(r["m"]):
         cols = read_episodes(spec.run_dir(k) / "eval.csv")
@@ -106,7 +108,9 @@ def _validate_slice(r: dict, out: Path, workers: int) -> list[float]:
     choice = parse_pushing(a["pushing"])
     spec = ValidateSpec(scenes=(a["scene"],), runs=r["m"], seed=a["seed_block"], out=str(out),
                         profile_overlays=overlays, pushing=(choice,), jitter=a["jitter"], walks=False)
-    validate(spec, workers, progress=False)
+    from dribble.offline.executor import make_executor
+    with make_executor("local", workers, progress=False) as executor:
+        validate(spec, executor)
     runs = load_runs(out, choice.label, spec.scene_file().scene_name(a["scene"]), spec.seeds)
     return [float(x["time_s"]) if x["success"] else math.nan for x in runs]
 

@@ -31,6 +31,7 @@ from typing import Callable, Optional
 
 from dribble.core.errors import DribbleError
 from dribble.core.paths import PROJECT_ROOT
+from dribble.offline.executor import without_executor_options
 
 RESULTS_DIR = PROJECT_ROOT / "results"
 WORK_DIR = Path("runs") / "results"
@@ -90,6 +91,9 @@ class Context:
     results: Path = RESULTS_DIR
     work_root: Path = WORK_DIR
     invocation: str = "dribble results"
+    #: the executor options the sweeps run with (--executor, --ray-address, --retries); they do not change a
+    #: result, so they are not recorded in `commands`
+    executor: tuple[str, ...] = ()
     commands: list[str] = field(default_factory=list)
     headlines: dict = field(default_factory=dict)
     published: list[str] = field(default_factory=list)
@@ -98,10 +102,14 @@ class Context:
     def work(self) -> Path:
         return self.work_root / self.target.name
 
+    def sweep_options(self) -> list[str]:
+        """The options of a sweep command (validate, train): --workers and the executor of this campaign."""
+        return ["--workers", str(self.workers), *self.executor]
+
     def dribble(self, *argv, check: bool = True) -> subprocess.CompletedProcess:
         """Run `dribble ARGV...` as a subprocess in the project root (progress on stderr passes through)."""
         args = [str(a) for a in argv]
-        cmd = "dribble " + " ".join(shlex.quote(a) for a in args)
+        cmd = "dribble " + " ".join(shlex.quote(a) for a in without_executor_options(args))
         self.commands.append(cmd)
         sys.stderr.write(f"results[{self.target.name}]: {cmd}\n")
         sys.stderr.flush()

@@ -37,7 +37,7 @@ def _publish_training(ctx: Context, out: Path, stem: str) -> dict:
 
 def _train(ctx: Context, args: tuple[str, ...], stem: str) -> dict:
     out = ctx.work / "train"
-    ctx.dribble("train", *args, "--out", out, "--workers", ctx.workers)
+    ctx.dribble("train", *args, "--out", out, *ctx.sweep_options())
     return _publish_training(ctx, out, stem)
 
 
@@ -78,7 +78,7 @@ def ball_pushing_pybullet(ctx: Context) -> None:
 def _validate(ctx: Context, profile: str, pushing: str, folder: str) -> dict:
     out = ctx.work / "validate"
     ctx.dribble("validate", *VALIDATION, "--profile", profile, "--pushing", pushing, "--out", out,
-                "--workers", ctx.workers, "--json")
+                *ctx.sweep_options(), "--json")
     for name in ("validation.md", "validation.csv", "summary.json"):
         ctx.publish(out / name, f"{folder}/{name}")
     for png in sorted(out.glob("scene*.png")):

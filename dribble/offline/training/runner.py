@@ -1,11 +1,13 @@
 """`dribble train`: K independent SARSA(λ) runs of N episodes, each followed by a greedy evaluation on held-out
-seeds, and the constant-speed baselines on the same seeds and starts — spread over the cores, each saved when it
-finishes.
+seeds, and the constant-speed baselines on the same seeds and starts — each run a unit of work on an executor
+(dribble/offline/executor: worker processes of this machine or Ray tasks), its folder written by this process
+when it comes back.
 
-Layout of the output folder (resumable: a run whose `meta.json` says complete is skipped on the next call):
+Layout of the output folder (resumable, on either executor: a run whose `meta.json` says complete is skipped on
+the next call; every file but timing.json is the same bytes on every executor):
 
-    OUT/<model>-<reward>/run00/{q_table.npz, episodes.csv, eval.csv, meta.json}
-    OUT/baselines/constant-<vx>/run00/{final.csv, eval.csv, meta.json}
+    OUT/<model>-<reward>/run00/{q_table.npz, episodes.csv, eval.csv, meta.json, timing.json}
+    OUT/baselines/constant-<vx>/run00/{final.csv, eval.csv, meta.json, timing.json}
     OUT/train.json                 (what was asked, seeds, versions)
     OUT/learning_curves.png, OUT/policy_<combo>.png, OUT/results.md, OUT/summary.json (report.py)
 
@@ -21,11 +23,10 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import io
 import json
 import os
 import shutil
-import sys
-import threading
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -38,7 +39,7 @@ from dribble.core.provenance import versions
 
 COMBOS = (("M1", "R1"), ("M1", "R2"), ("M2", "R1"), ("M2", "R2"))
 EPISODE_FIELDS = ("episode", "seed", "epsilon", "time_s", "faults_pct", "fitness", "ball_travelled_mm",
-                  "final_ball_target_mm", "success", "end_reason", "total_reward", "wall_s")
+                  "final_ball_target_mm", "success", "end_reason", "total_reward")
 EVAL_OFFSET = 50_000          # held-out evaluation seeds: run_seed·100000 + EVAL_OFFSET + j
 MAX_EPISODES = EVAL_OFFSET    # training episode seeds stay below the evaluation block
 BASELINE_MODEL, BASELINE_REWARD = "M1", "R1"   # the constants are M1 actions; their return is reported under R1
@@ -121,15 +122,20 @@ def run_complete(path: Path) -> bool:
         return False
 
 
+def load_run_settings(spec):
+    """The settings a run of `spec` plays with, loaded on the driver (its --config files are the driver's)."""
+    from dribble.robot.configuration import load_settings
+    return load_settings(spec.robot, spec.location, spec.scenario, spec.config).settings
+
+
 class _Episodes:
     """The settings, scene, task, setup and runner of one run (learning or baseline)."""
 
-    def __init__(self, spec, controller_for):
+    def __init__(self, spec, controller_for, settings=None):
         from dribble.offline.scenes.definitions import NO_JITTER, load_scenes
         from dribble.offline.training.push_episodes import make_runner, pushing_task
         from dribble.offline.training.sarsa import load_training_setup
-        from dribble.robot.configuration import load_settings
-        self.settings = load_settings(spec.robot, spec.location, spec.scenario, spec.config).settings
+        self.settings = load_run_settings(spec) if settings is None else settings
         self.setup = load_training_setup()
         if spec.end_on_ball_out is not None:
             self.setup = dataclasses.replace(self.setup, episode=dataclasses.replace(
@@ -141,22 +147,30 @@ class _Episodes:
         self.controller = controller_for(self.task, self.setup)
         self.runner = make_runner(spec.sim, self.settings, self.controller, self.task)
 
-    def play(self, seed: int, epsilon: float, learning: bool) -> dict:
+    def play(self, seed: int, epsilon: float, learning: bool) -> tuple[dict, float]:
+        """One episode: its row (results only) and its wall time (s)."""
         from dribble.offline.scenes.definitions import jittered
         w0 = time.perf_counter()
         r = self.runner.run(self.controller, jittered(self.scene, seed, self.jitter), seed=seed, epsilon=epsilon,
                             learning=learning)
-        return {"seed": seed, "epsilon": epsilon, **r.as_dict(), "wall_s": time.perf_counter() - w0}
+        return {"seed": seed, "epsilon": epsilon, **r.as_dict()}, time.perf_counter() - w0
 
     def close(self) -> None:
         self.runner.close()
 
 
-def _write_csv(path: Path, rows: list[dict]) -> None:
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=EPISODE_FIELDS)
-        w.writeheader()
-        w.writerows(rows)
+def _csv_text(rows: list[dict]) -> str:
+    f = io.StringIO(newline="")
+    w = csv.DictWriter(f, fieldnames=EPISODE_FIELDS)
+    w.writeheader()
+    w.writerows(rows)
+    return f.getvalue()
+
+
+def _npz_bytes(**arrays) -> bytes:
+    f = io.BytesIO()
+    np.savez(f, **arrays)
+    return f.getvalue()
 
 
 def _publish(tmp: Path, final: Path) -> None:
@@ -173,13 +187,28 @@ def _fresh(final: Path) -> Path:
     return tmp
 
 
+def write_run(final: Path, files: dict[str, str | bytes]) -> None:
+    """A run folder from its files (name → text or bytes), atomically: meta.json (which says complete) last."""
+    tmp = _fresh(final)
+    for name in sorted(files, key=lambda n: n == "meta.json"):
+        data = files[name]
+        (tmp / name).write_bytes(data if isinstance(data, bytes) else data.encode())
+    _publish(tmp, final)
+
+
 def _eval_count(spec, setup) -> int:
     return setup.evaluation.episodes if spec.eval_episodes is None else spec.eval_episodes
 
 
-def train_one(spec: TrainSpec, k: int, progress=None) -> dict:
-    """One independent run: N episodes of SARSA(λ), then the greedy evaluation on its held-out seeds; writes the
-    run folder atomically at the end."""
+def _timing(t0: float, train_walls: list[float], eval_walls: list[float], train_key: str) -> str:
+    """timing.json of a run: wall-clock figures, kept out of the result files (they differ from run to run)."""
+    return json.dumps({"wall_s": time.perf_counter() - t0, f"{train_key}_wall_s": train_walls,
+                       "eval_wall_s": eval_walls}, indent=1)
+
+
+def play_train_run(spec: TrainSpec, k: int, settings=None) -> dict[str, str | bytes]:
+    """One independent run: N episodes of SARSA(λ), then the greedy evaluation on its held-out seeds. Returns the
+    run folder's files (the caller writes them: `write_run`)."""
     from behaviour.rl.models import DiscreteModel, load_mdp
     from dribble.offline.training.push_episodes import make_controller
     from dribble.offline.training.sarsa import SarsaLambda, epsilon_schedule
@@ -194,44 +223,39 @@ def train_one(spec: TrainSpec, k: int, progress=None) -> dict:
         holder["agent"] = SarsaLambda(model.n_states, model.n_actions, setup.sarsa, seed=run_seed(spec.seed, k))
         return make_controller(holder["agent"], model, mdp.rewards[spec.reward], task, setup)
 
-    eps = _Episodes(spec, controller_for)
+    eps = _Episodes(spec, controller_for, settings)
     params = eps.setup.sarsa
     agent = holder["agent"]
-    rows, evals = [], []
+    rows, evals, walls, eval_walls = [], [], [], []
     t0 = time.perf_counter()
     try:
         for e in range(spec.episodes):
             epsilon = epsilon_schedule(e, spec.episodes, params.epsilon0, params.decay)
-            rows.append({"episode": e, **eps.play(episode_seed(spec.seed, k, e), epsilon, learning=True)})
-            if progress is not None:
-                progress.put((spec.combo, k, e))
+            row, wall = eps.play(episode_seed(spec.seed, k, e), epsilon, learning=True)
+            rows.append({"episode": e, **row})
+            walls.append(wall)
         for j in range(_eval_count(spec, eps.setup)):
-            evals.append({"episode": j, **eps.play(eval_seed(spec.seed, k, j), 0.0, learning=False)})
-            if progress is not None:
-                progress.put((spec.combo, k, f"eval {j}"))
+            row, wall = eps.play(eval_seed(spec.seed, k, j), 0.0, learning=False)
+            evals.append({"episode": j, **row})
+            eval_walls.append(wall)
     finally:
         eps.close()
-    final = spec.run_dir(k)
-    tmp = _fresh(final)
-    _write_csv(tmp / "episodes.csv", rows)
-    _write_csv(tmp / "eval.csv", evals)
     meta = {"complete": True, "spec": asdict(spec), "run": k, "agent_seed": run_seed(spec.seed, k),
             "episode_seeds": f"{run_seed(spec.seed, k)}*100000 + episode",
             "eval_seeds": f"{run_seed(spec.seed, k)}*100000 + {EVAL_OFFSET} + j",
             "sarsa": asdict(params), "episode_settings": asdict(eps.setup.episode),
-            "failure_reward": eps.controller.failure_reward, "wall_s": time.perf_counter() - t0,
-            "versions": versions()}
-    np.savez(tmp / "q_table.npz", Q=agent.Q, model=np.array(spec.model),
-             metadata=np.array(json.dumps({"format": 1, "reward": spec.reward, "sim": spec.sim,
-                                           "agent_seed": run_seed(spec.seed, k), "episodes": spec.episodes,
-                                           "q0": params.q0})))
-    (tmp / "meta.json").write_text(json.dumps(meta, indent=1))
-    _publish(tmp, final)
-    return {"combo": spec.combo, "run": k, "dir": str(final), "wall_s": meta["wall_s"]}
+            "failure_reward": eps.controller.failure_reward, "versions": versions()}
+    q = _npz_bytes(Q=agent.Q, model=np.array(spec.model),
+                   metadata=np.array(json.dumps({"format": 1, "reward": spec.reward, "sim": spec.sim,
+                                                 "agent_seed": run_seed(spec.seed, k), "episodes": spec.episodes,
+                                                 "q0": params.q0})))
+    return {"episodes.csv": _csv_text(rows), "eval.csv": _csv_text(evals), "q_table.npz": q,
+            "timing.json": _timing(t0, walls, eval_walls, "episodes"), "meta.json": json.dumps(meta, indent=1)}
 
 
-def baseline_one(spec: BaselineSpec, k: int, progress=None) -> dict:
-    """Constant vx on run k's final-window training seeds and its held-out evaluation seeds."""
+def play_baseline_run(spec: BaselineSpec, k: int, settings=None) -> dict[str, str | bytes]:
+    """Constant vx on run k's final-window training seeds and its held-out evaluation seeds; the run folder's
+    files."""
     from behaviour.rl.models import DiscreteModel, load_mdp
     from dribble.offline.training.agent_push import constant_agent
     from dribble.offline.training.push_episodes import make_controller
@@ -240,30 +264,36 @@ def baseline_one(spec: BaselineSpec, k: int, progress=None) -> dict:
     model = DiscreteModel.named(BASELINE_MODEL, mdp)
     agent = constant_agent(model, spec.vx_mm_s)
     eps = _Episodes(spec, lambda task, setup: make_controller(agent, model, mdp.rewards[BASELINE_REWARD], task,
-                                                              setup))
-    finals, evals = [], []
+                                                              setup), settings)
+    finals, evals, walls, eval_walls = [], [], [], []
     t0 = time.perf_counter()
     try:
         for e in range(spec.episodes - final_window(spec.episodes), spec.episodes):
-            finals.append({"episode": e, **eps.play(episode_seed(spec.seed, k, e), 0.0, learning=False)})
-            if progress is not None:
-                progress.put((spec.label, k, e))
+            row, wall = eps.play(episode_seed(spec.seed, k, e), 0.0, learning=False)
+            finals.append({"episode": e, **row})
+            walls.append(wall)
         for j in range(_eval_count(spec, eps.setup)):
-            evals.append({"episode": j, **eps.play(eval_seed(spec.seed, k, j), 0.0, learning=False)})
-            if progress is not None:
-                progress.put((spec.label, k, f"eval {j}"))
+            row, wall = eps.play(eval_seed(spec.seed, k, j), 0.0, learning=False)
+            evals.append({"episode": j, **row})
+            eval_walls.append(wall)
     finally:
         eps.close()
-    final = spec.run_dir(k)
-    tmp = _fresh(final)
-    _write_csv(tmp / "final.csv", finals)
-    _write_csv(tmp / "eval.csv", evals)
-    meta = {"complete": True, "spec": asdict(spec), "run": k, "wall_s": time.perf_counter() - t0,
+    meta = {"complete": True, "spec": asdict(spec), "run": k,
             "seeds": "run k's last 10 % training seeds (final.csv) and its held-out evaluation seeds (eval.csv)",
             "versions": versions()}
-    (tmp / "meta.json").write_text(json.dumps(meta, indent=1))
-    _publish(tmp, final)
-    return {"combo": spec.label, "run": k, "dir": str(final), "wall_s": meta["wall_s"]}
+    return {"final.csv": _csv_text(finals), "eval.csv": _csv_text(evals),
+            "timing.json": _timing(t0, walls, eval_walls, "final"), "meta.json": json.dumps(meta, indent=1)}
+
+
+def train_one(spec: TrainSpec, k: int) -> dict:
+    """Run k of `spec` in this process, its folder written at the end."""
+    write_run(spec.run_dir(k), play_train_run(spec, k))
+    return {"combo": spec.combo, "run": k, "dir": str(spec.run_dir(k))}
+
+
+def baseline_one(spec: BaselineSpec, k: int) -> dict:
+    write_run(spec.run_dir(k), play_baseline_run(spec, k))
+    return {"combo": spec.label, "run": k, "dir": str(spec.run_dir(k))}
 
 
 def baselines_for(spec: TrainSpec, speeds) -> list[BaselineSpec]:
@@ -274,88 +304,47 @@ def baselines_for(spec: TrainSpec, speeds) -> list[BaselineSpec]:
                          eval_episodes=spec.eval_episodes, end_on_ball_out=spec.end_on_ball_out) for v in speeds]
 
 
-def _worker(args):
-    spec, k, queue = args
-    return (train_one if isinstance(spec, TrainSpec) else baseline_one)(spec, k, queue)
+class TrainingUnits:
+    """The unit function of `train`: item (spec index, run k) → the run folder's files. Holds every spec with the
+    settings the driver loaded for it (workers read no --config file)."""
+
+    def __init__(self, specs: list, settings: list):
+        self.specs, self.settings = tuple(specs), tuple(settings)
+
+    def __call__(self, item: tuple[int, int]) -> dict[str, str | bytes]:
+        i, k = item
+        spec = self.specs[i]
+        play = play_train_run if isinstance(spec, TrainSpec) else play_baseline_run
+        return play(spec, k, self.settings[i])
 
 
-class _Progress:
-    """A one-line progress bar on stderr fed by the workers through a queue."""
-
-    def __init__(self, total: int, queue, enabled: bool):
-        self.total, self.queue, self.enabled = total, queue, enabled
-        self.done = 0
-        self.t0 = time.perf_counter()
-        self.tty = sys.stderr.isatty()
-        self.interval = 0.5 if self.tty else 10.0   # seconds between updates
-        self._last = 0.0
-        self._stop = threading.Event()
-        self.thread = threading.Thread(target=self._loop, daemon=True)
-
-    def _loop(self) -> None:
-        import queue as q
-        while not self._stop.is_set() or not self.queue.empty():
-            try:
-                combo, k, e = self.queue.get(timeout=0.2)
-            except (q.Empty, EOFError, OSError):
-                continue
-            self.done += 1
-            now = time.perf_counter()
-            if not self.enabled or (now - self._last < self.interval and self.done < self.total):
-                continue
-            self._last = now
-            el = now - self.t0
-            eta = el / self.done * (self.total - self.done)
-            bar = "#" * int(30 * self.done / self.total)
-            line = (f"[{bar:<30s}] {self.done}/{self.total} episodes  {combo} run {k} ep {e}  "
-                    f"{el:6.0f}s elapsed, ~{eta:5.0f}s left")
-            sys.stderr.write(("\r" + line + " ") if self.tty else (line + "\n"))
-            sys.stderr.flush()
-
-    def __enter__(self):
-        self.thread.start()
-        return self
-
-    def __exit__(self, *exc):
-        self._stop.set()
-        self.thread.join(timeout=2)
-        if self.enabled and self.tty:
-            sys.stderr.write("\n")
+def _label(spec) -> str:
+    return spec.combo if isinstance(spec, TrainSpec) else spec.label
 
 
-def _episodes_of(spec) -> int:
-    from dribble.offline.training.sarsa import load_training_setup
-    n_eval = _eval_count(spec, load_training_setup())
-    return (spec.episodes if isinstance(spec, TrainSpec) else final_window(spec.episodes)) + n_eval
-
-
-def train(specs: list, workers: int, show_progress: bool = True) -> list[dict]:
-    """Run every missing run of every spec (TrainSpec or BaselineSpec); returns one summary per run done now
-    (finished runs are kept)."""
-    import multiprocessing as mp
+def train(specs: list, executor) -> list[dict]:
+    """Run every missing run of every spec (TrainSpec or BaselineSpec) on `executor` (dribble/offline/executor);
+    each run is a unit of work whose folder the driver writes when it comes back. Returns one entry per run done
+    now (finished runs are kept)."""
     for s in specs:
         if not 1 <= s.episodes <= MAX_EPISODES:
             raise DribbleError(f"--episodes must be between 1 and {MAX_EPISODES}, got {s.episodes}")
-    todo = [(s, k) for s in specs for k in range(s.runs) if not run_complete(s.run_dir(k))]
+    todo = [(i, k) for i, s in enumerate(specs) for k in range(s.runs) if not run_complete(s.run_dir(k))]
     out = Path(specs[0].out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "train.json").write_text(json.dumps({"specs": [{"kind": type(s).__name__, **asdict(s)} for s in specs],
-                                                "workers": workers, "versions": versions()}, indent=1))
-    total = sum(_episodes_of(s) for s, _ in todo)
+                                                "versions": versions()}, indent=1))
     if not todo:
         return []
-    ctx = mp.get_context("spawn")
-    with ctx.Manager() as manager:
-        queue = manager.Queue()
-        with _Progress(total, queue, show_progress):
-            if workers <= 1:
-                return [_worker((s, k, queue)) for s, k in todo]
-            with ctx.Pool(min(workers, len(todo))) as pool:
-                try:
-                    return list(pool.imap_unordered(_worker, [(s, k, queue) for s, k in todo]))
-                except KeyboardInterrupt:
-                    pool.terminate()
-                    raise
+    settings = [load_run_settings(s) for s in specs]
+    units = TrainingUnits(specs, settings)
+    names = [f"{_label(specs[i])} run{k:02d}" for i, k in todo]
+    done = []
+    for idx, files in executor.map_unordered(units, todo, names=names, label="train"):
+        i, k = todo[idx]
+        write_run(specs[i].run_dir(k), files)
+        done.append({"combo": _label(specs[i]), "run": k, "dir": str(specs[i].run_dir(k))})
+    return done
 
 
 # -- reading runs back -------------------------------------------------------------------------------------------

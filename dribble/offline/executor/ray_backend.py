@@ -45,6 +45,7 @@ from .base import (
 )
 from .fingerprint import CODE_ROOT, code_fingerprint
 
+_log = logging.getLogger(__name__)
 RAY_MISSING = "Ray is not installed: pip install 'nao-dribble[cluster]'"
 _SINGLE_MACHINE_FLAG = "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"   # "0": Ray's single-machine mode, loopback only
 _POLL_S = 0.5
@@ -175,6 +176,7 @@ class RayExecutor(Executor):
         """Start or join Ray now (otherwise the first map does); returns the ray module."""
         if self._ray is not None:
             return self._ray
+        t0 = time.perf_counter()        # start-up: importing Ray, starting or joining it, the code check
         local = self.address is None
         single = self.on_this_machine   # loopback only: Ray's single-machine mode
         if not local:
@@ -206,7 +208,6 @@ class RayExecutor(Executor):
                 kw["address"] = self.address
             # also when ray was imported before the flag was set
             ray_constants.ENABLE_RAY_CLUSTER = False if single else normal
-            t0 = time.perf_counter()
             term = signal.getsignal(signal.SIGTERM)
             try:
                 ray.init(**kw)
@@ -276,7 +277,10 @@ class RayExecutor(Executor):
         ray, self._ray, self._remote = self._ray, None, None
         if ray is not None and self._connected:
             self._connected = False
+            t0 = time.perf_counter()
             ray.shutdown()  # a Ray started here stops; on a cluster only this driver disconnects
+            _log.info("ray executor: %s in %.2f s", "stopped the local Ray" if self.address is None else
+                      "left the cluster", time.perf_counter() - t0)
 
     def describe(self) -> str:
         if self._ray is None:

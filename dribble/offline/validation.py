@@ -70,10 +70,10 @@ class ValidateSpec:
         from dribble.robot.configuration import load_settings
         return load_settings(self.robot, self.location, self.scenario, self.config + self.profile_overlays)
 
-    def start(self, scene: str, seed: int):
-        """The (jittered) start of run `seed` of `scene`."""
+    def start(self, scene: str, seed: int, scenes=None):
+        """The (jittered) start of run `seed` of `scene` (scenes: the loaded scene file, else it is loaded)."""
         from dribble.offline.scenes.definitions import jittered
-        scenes = self.scene_file()
+        scenes = self.scene_file() if scenes is None else scenes
         spec = scenes.scene(scene)
         return jittered(spec, seed, scenes.jitter) if self.jitter else spec
 
@@ -136,7 +136,7 @@ class ValidationSweep:
     """The unit function of a sweep over one or more specs: item (part, kind, label, scene, seed, start) → the
     run's data, returned to the driver (which writes every file)."""
 
-    def __init__(self, parts: list[ValidationUnits]):
+    def __init__(self, parts: list[ValidationUnits | None]):   # None: a spec with nothing left to run
         self.parts = tuple(parts)
 
     def __call__(self, item: tuple) -> dict:
@@ -234,10 +234,11 @@ def run_sweep(specs: list[ValidateSpec], executor) -> int:
         if not todo:
             parts.append(None)
             continue
-        parts.append(ValidationUnits(spec))
+        units = ValidationUnits(spec)
+        parts.append(units)
         prefix = f"{Path(spec.out).name}: " if len(specs) > 1 else ""
         for kind, label, scene, seed in todo:
-            items.append((i, kind, label, scene, seed, spec.start(scene, seed)))
+            items.append((i, kind, label, scene, seed, spec.start(scene, seed, units.scenes)))
             where.append(_task_name(prefix, kind, label, scene, seed))
     if not items:
         return 0

@@ -40,8 +40,9 @@ def compensated_settings(settings):
     fs = dataclasses.replace(fs, shift_mm=max(0.0, fs.shift_mm + cal.foot_selector.shift_offset_mm),
                              hysteresis_deg=max(0.0, fs.hysteresis_deg + cal.foot_selector.hysteresis_offset_deg))
     balls = settings.ball
-    profile = dataclasses.replace(balls.selected, rolling_deceleration_m_s2=cal.ball.deceleration_m_s2)
-    balls = dataclasses.replace(balls, profiles=dataclasses.replace(balls.profiles, **{balls.profile: profile}))
+    if cal.ball.deceleration_m_s2 is not None:
+        profile = dataclasses.replace(balls.selected, rolling_deceleration_m_s2=cal.ball.deceleration_m_s2)
+        balls = dataclasses.replace(balls, profiles=dataclasses.replace(balls.profiles, **{balls.profile: profile}))
     lookahead = b.latency_lookahead_ms + (cal.walk.request_latency_ms if settings.compensation.latency_lookahead
                                           else 0.0)
     return dataclasses.replace(settings, ball=balls,

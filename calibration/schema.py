@@ -54,7 +54,9 @@ class PerceptCalibration:
 
 @dataclass(frozen=True)
 class BallCalibration:
-    deceleration_m_s2: float = param(gt=0.0, hi=5.0, unit="m/s^2", doc="free-rolling ball deceleration")
+    deceleration_m_s2: float | None = param(gt=0.0, hi=5.0, unit="m/s^2",
+                                            doc="free-rolling ball deceleration on the robot's carpet; null: the "
+                                                "configured ball profile's (the reference carpet)")
 
 
 @dataclass(frozen=True)
@@ -88,13 +90,14 @@ class RobotCalibration:
 
     def changes_behaviour(self, reference_deceleration_m_s2: float) -> bool:
         """Whether compensating this calibration changes anything (False for the nominal robot: every scale 1,
-        every offset, bias and latency 0, the reference ball)."""
+        every offset, bias and latency 0, the reference ball: no deceleration of its own or the configured one)."""
         w, fs, g = self.walk, self.foot_selector, self.flc
         return (any(s != 1.0 for s in w.speed_scale)
                 or any(v != 0.0 for v in (w.speed_bias_x_mm_s, w.speed_bias_y_mm_s, w.speed_bias_theta_deg_s,
                                           w.request_latency_ms, fs.shift_offset_mm, fs.hysteresis_offset_deg))
                 or g.vy_gain_scale != 1.0 or g.vtheta_gain_scale != 1.0
-                or not math.isclose(self.ball.deceleration_m_s2, reference_deceleration_m_s2, rel_tol=1e-12))
+                or (self.ball.deceleration_m_s2 is not None
+                    and not math.isclose(self.ball.deceleration_m_s2, reference_deceleration_m_s2, rel_tol=1e-12)))
 
 
 @dataclass(frozen=True)

@@ -8,44 +8,58 @@ from typing import Sequence
 
 from calibration.files import write_calibration_file
 from calibration.fit import fitting as fit
+from calibration.fit.fit_settings import FitSettings, load_fit_settings
 from calibration.fit.logdata import CalibrationLogError, read_series
 
-MIN_LOG_S = 3.0
 
-
-def _load(paths: Sequence[str]):
+def _load(paths: Sequence[str], cfg: FitSettings):
     series = []
     for p in paths:
         s = read_series(p)
-        if s.duration_s < MIN_LOG_S:
+        if s.duration_s < cfg.min_log_s:
             raise CalibrationLogError(f"{p}: too short ({s.duration_s:.1f} s of ground truth; at least "
-                                      f"{MIN_LOG_S:.0f} s needed)")
+                                      f"{cfg.min_log_s:g} s needed)")
         series.append(s)
     return series
 
 
 def calibrate(logs: Sequence[str], baseline: Sequence[str] = (), reference: str = "calibration/sim/sim_default.yaml",
-              seed: int = 0) -> dict:
-    """Fit every identifiable value; the result maps calibration keys to estimates plus what was not identified."""
+              seed: int = 0, nominal_walk: str | None = None) -> dict:
+    """Fit every identifiable value; the result maps calibration keys to estimates plus what was not identified.
+    Walk values are relative to the `baseline` logs' fit, or without them to the measured nominal walk
+    (`nominal_walk`: its file, default fit.yaml `nominal_walk.file`)."""
+    from calibration.fit.nominal_walk import load_nominal_walk
     from dribble.robot.configuration import load_settings
     from sim_backend.world_calibration import load_calibration
+    cfg = load_fit_settings()
     if not logs:
         raise CalibrationLogError("no --log given")
-    series = _load(logs)
-    base = _load(baseline) if baseline else []
+    series = _load(logs, cfg)
+    base = _load(baseline, cfg) if baseline else []
     ramps = fit.walk_ramps(load_settings().settings.motion.walking)
     perception = load_calibration(reference).perception
-    fits, missing, walk_segments = fit.walk_fits(series, ramps, seed)
-    base_fits = fit.walk_fits(base, ramps, seed)[0] if base else {}
+    fits, missing, walk_segments = fit.walk_fits(series, ramps, cfg, seed)
+    if base:
+        base_fits = fit.walk_fits(base, ramps, cfg, seed)[0]
+        relative_to = "relative to --baseline logs"
+    else:
+        nominal = load_nominal_walk(nominal_walk, cfg)
+        base_fits = {}
+        relative_to = (f"relative to the nominal walk measured in {nominal_walk or cfg.nominal_walk.file} "
+                       f"({nominal.provenance.revision}, {nominal.provenance.date})")
     values: dict[str, fit.Estimate] = {}
+    latencies = []
     for k, axis in enumerate(fit.AXES):
         if axis not in fits:
             continue
-        b = base_fits.get(axis)
-        if base and b is None:
-            missing[axis] = "not excited in the --baseline logs"
-            continue
-        rel = fit.relative_walk(fits[axis], k, b)
+        if base:
+            if axis not in base_fits:
+                missing[axis] = "not excited in the --baseline logs"
+                continue
+            ref = fit.response_of(base_fits[axis])
+        else:
+            ref = nominal.response(axis)
+        rel = fit.relative_walk(fits[axis], ref)
         values[f"walk.speed_scale[{k}]"] = rel["scale"]
         unit = "theta_deg_s" if axis == "vtheta" else ("x_mm_s" if axis == "vx" else "y_mm_s")
         bias = rel["bias"]
@@ -54,30 +68,29 @@ def calibrate(logs: Sequence[str], baseline: Sequence[str] = (), reference: str 
                                 math.degrees(bias.residual_rms), bias.n)
         values[f"walk.speed_bias_{unit}"] = bias
         values[f"walk.latency_ms[{axis}]"] = rel["latency_ms"]
-    lat = [values[f"walk.latency_ms[{a}]"] for a in fit.AXES if f"walk.latency_ms[{a}]" in values]
-    if lat:  # one request latency: the best-determined axis (narrowest interval)
-        best = min(lat, key=lambda e: e.ci95[1] - e.ci95[0])
-        values["walk.request_latency_ms"] = best
-    decel, ball_segments = fit.ball_deceleration(series)
+        latencies.append(rel["latency_ms"])
+    if latencies:  # one request latency for the whole walk: the axes' estimates pooled
+        values["walk.request_latency_ms"] = fit.pooled_latency(latencies)
+    decel, ball_segments = fit.ball_deceleration(series, cfg)
     values["ball.deceleration_m_s2"] = decel
-    noise, p_lat, percept_segments = fit.percept_fits(series, perception)
+    noise, p_lat, percept_segments = fit.percept_fits(series, perception, cfg)
     if base:  # the receipt delay is quantised by the cognition period: the baseline's cancels it
-        b_lat = fit.percept_fits(base, perception)[1]
+        b_lat = fit.percept_fits(base, perception, cfg)[1]
         p_lat = fit.Estimate(p_lat.value - b_lat.value, (p_lat.ci95[0] - b_lat.value, p_lat.ci95[1] - b_lat.value),
                              p_lat.residual_rms, p_lat.n)
     values["percept.ball_noise_scale"] = noise
     values["percept.latency_ms"] = p_lat
-    return {"logs": list(logs), "baseline": list(baseline), "reference": reference,
+    return {"logs": list(logs), "baseline": list(baseline), "reference": reference, "relative_to": relative_to,
             "values": {k: v.as_dict() for k, v in values.items()},
             "not_identified": {**{f"walk {a}": why for a, why in missing.items()},
                                "percept.pose_noise_scale": "not fitted", "joint_offsets_deg": "not fitted",
                                "foot_selector": "not fitted (behaviour adjustment, set by hand)",
-                               "flc": "not fitted (behaviour adjustment, set by hand)"},
+                               "flc": "not fitted (behaviour adjustment, tuned by dribble tune-compensation)"},
             "segments": walk_segments + ball_segments + percept_segments}
 
 
 def calibration_tree(result: dict, name: str) -> dict:
-    """The calibration file's content (identified keys only; the rest comes from robot_defaults.yaml)."""
+    """The calibration file's content (identified keys only; the rest comes from defaults.yaml)."""
     v = {k: e["value"] for k, e in result["values"].items()}
     scale = [round(v.get(f"walk.speed_scale[{k}]", 1.0), 4) for k in range(3)]
     walk = {"speed_scale": scale}
@@ -93,8 +106,7 @@ def calibration_tree(result: dict, name: str) -> dict:
             "percept": {"ball_noise_scale": round(v["percept.ball_noise_scale"], 4),
                         "latency_ms": round(v["percept.latency_ms"], 1)},
             "ball": {"deceleration_m_s2": round(v["ball.deceleration_m_s2"], 4)},
-            "provenance": {"source": "dribble calibrate" + (" (relative to --baseline logs)" if result["baseline"]
-                                                            else " (relative to the nominal walk response)"),
+            "provenance": {"source": f"dribble calibrate ({result['relative_to']})",
                            "logs": result["logs"] + [f"baseline: {b}" for b in result["baseline"]],
                            "segments": result["segments"], "fits": fits}}
 

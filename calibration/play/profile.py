@@ -32,8 +32,10 @@ def sim_calibration_data(cal: RobotCalibration) -> dict:
     """The reference simulator calibration (as a YAML tree) changed to play `cal`."""
     data = read_layer(project_path(cal.reference), "reference simulator calibration").data
     data = yaml.safe_load(yaml.safe_dump(dict(data)))  # a deep, plain copy
-    # the simulated carpet's rolling resistance, relative to the ball profile's: the calibrated deceleration
-    data["world"]["rolling_resistance_scale"] = round(cal.ball.deceleration_m_s2 / reference_deceleration_m_s2(), 6)
+    # the simulated carpet's rolling resistance (sim_backend/ball_physics.py) as a factor on the ball profile's
+    # deceleration, so the ball rolls out with the calibrated (absolute) deceleration; none: the reference carpet
+    if cal.ball.deceleration_m_s2 is not None:
+        data["world"]["rolling_resistance_scale"] = round(cal.ball.deceleration_m_s2 / reference_deceleration_m_s2(), 6)
     per = data["perception"]
     s, sp = cal.percept.ball_noise_scale, cal.percept.pose_noise_scale
     for key in ("distance_std_base_mm", "distance_std_per_m_mm", "bearing_std_deg"):

@@ -296,7 +296,8 @@ calibration:                 # the robot calibration (calibration/schema.py): th
     pose_noise_scale: 1.0
     latency_ms: 0.0
   ball:
-    deceleration_m_s2: 0.3         # the reference simulator's carpet (sim_default.yaml target)
+    deceleration_m_s2: null        # m/s^2 on the robot's carpet; null: the ball profile's (ball.profiles, the
+                                   # reference carpet of sim_default.yaml)
   provenance:
     source: nominal defaults
     logs: []

@@ -26,9 +26,10 @@ def _with_ball(settings, name: str):
 def test_no_other_ball_definition_in_the_configuration():
     loaded = load_settings()
     # field.* sizes are the field's (centre circle, goal posts); calibration.ball is what a robot calibration
-    # measured of its venue's ball (it replaces the profile's deceleration when compensated), not a second ball
-    stray = [".".join(path) for path, _ in flatten(loaded.merged.data)
-             if path[0] not in ("ball", "field") and path[:2] != ("calibration", "ball")
+    # measured of its venue's ball (it replaces the profile's deceleration when compensated): the nominal robot's
+    # is null (the profile's), not a second ball
+    stray = [".".join(path) for path, value in flatten(loaded.merged.data)
+             if path[0] not in ("ball", "field") and not (path[:2] == ("calibration", "ball") and value is None)
              and any(w in path[-1] for w in BALL_WORDS)]
     assert not stray, f"ball properties outside the `ball` section: {stray}"
 

@@ -36,7 +36,7 @@ def calibrate(logs: Sequence[str], baseline: Sequence[str] = (), reference: str 
         raise CalibrationLogError("no --log given")
     series = _load(logs, cfg)
     base = _load(baseline, cfg) if baseline else []
-    ramps = fit.walk_ramps(load_settings().settings.motion.walking)
+    ramps = fit.walk_ramps(load_settings().settings.motion.walking, cfg)
     perception = load_calibration(reference).perception
     fits, missing, walk_segments = fit.walk_fits(series, ramps, cfg, seed)
     if base:

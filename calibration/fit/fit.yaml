@@ -13,6 +13,9 @@ walk:                          # speed scale, bias and latency per axis (fitting
   min_excitation_y_mm_s: 25.0
   min_excitation_theta_deg_s: 8.0
   min_walk_s: 3.0              # the logs request walking at least this long in all
+  sideways_update_steps: 2     # the walk moves sideways only on the step of the foot on the side of motion (the
+                               # other foot closes to the nominal separation: motion/step_planner.place_footstep),
+                               # so a vy change shows once per 2 steps, by up to 2 steps' ramp
 
 bootstrap:                     # 95 % intervals of the walk fit: moving-block bootstrap (seeded by --seed)
   block_s: 1.0                 # block length (longer than the walk's response to a speed change)

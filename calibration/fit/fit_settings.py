@@ -26,6 +26,7 @@ class WalkFitSettings:
     min_excitation_y_mm_s: float = param(gt=0.0, hi=1000.0, unit="mm/s", doc="same for vy")
     min_excitation_theta_deg_s: float = param(gt=0.0, hi=360.0, unit="deg/s", doc="same for vtheta")
     min_walk_s: float = param(gt=0.0, hi=600.0, unit="s", doc="walking requested at least this long in all logs")
+    sideways_update_steps: int = param(lo=1, hi=4, doc="steps per effective vy update of the walk")
 
     @property
     def min_excitation(self) -> tuple[float, float, float]:

@@ -3,9 +3,10 @@
 Every parameter of these fits is in calibration/fit/fit.yaml (schema fit_settings.py), passed in as `cfg`.
 
 Walk: the achieved robot-frame velocity (ground truth differentiated over a window W) against a model of the
-walk — the request delayed by L, scaled by s, ramped by the walking engine's per-step accel/decel limits and
-smoothed with the same window — plus a bias b, on a grid of L and s (refined by a parabola); the least residual
-wins (a least-squares cross-correlation through the walk's ramp). Confidence intervals: moving-block bootstrap
+walk — the request delayed by L, scaled by s, ramped as the walking engine ramps it (speed changes only at step
+boundaries, by the per-step accel/decel limits; sideways once per two steps) and smoothed with the same window —
+plus a bias b, on a grid of L and s (refined by a parabola); the least residual wins (a least-squares
+cross-correlation through the walk's ramp). Confidence intervals: moving-block bootstrap
 (seeded). Values relative to the nominal simulator: the same fit of a baseline log (or, without one, the nominal
 walk's measured response, calibration/fit/nominal_walk.py) is divided out / subtracted. The walk's request
 latency is one number for all axes (one delay from request to motion): the axes' relative latencies are pooled
@@ -95,11 +96,14 @@ class WalkRamp:
     step_s: float
 
 
-def walk_ramps(walking) -> tuple[WalkRamp, WalkRamp, WalkRamp]:
-    """Ramps (units per step: mm/s, mm/s, rad/s) from the `motion.walking` settings."""
+def walk_ramps(walking, cfg: FitSettings) -> tuple[WalkRamp, WalkRamp, WalkRamp]:
+    """Ramps (units per update: mm/s, mm/s, rad/s) from the `motion.walking` settings. Sideways the walk moves on
+    every `walk.sideways_update_steps`-th step only, so vy is updated that much less often, by that many steps'
+    ramp (the planned speed ramps every step; only the side step's value moves the robot)."""
     T = walking.step_period_ms * 1e-3
+    k = cfg.walk.sideways_update_steps
     return (WalkRamp(walking.accel_x_mm_s_per_step, walking.decel_x_mm_s_per_step, T),
-            WalkRamp(walking.accel_y_mm_s_per_step, walking.decel_y_mm_s_per_step, T),
+            WalkRamp(k * walking.accel_y_mm_s_per_step, k * walking.decel_y_mm_s_per_step, k * T),
             WalkRamp(math.radians(walking.accel_theta_deg_s_per_step),
                      math.radians(walking.decel_theta_deg_s_per_step), T))
 

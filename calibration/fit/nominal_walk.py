@@ -137,7 +137,7 @@ def measure(out: Path, seeds: Sequence[int] | None = None, log_dir: Path | None 
             tmp.replace(p)
         logs.append(p)
     series = [read_series(p) for p in logs]
-    fits, missing, _ = fit.walk_fits(series, fit.walk_ramps(settings.motion.walking), cfg, bootstrap_seed)
+    fits, missing, _ = fit.walk_fits(series, fit.walk_ramps(settings.motion.walking, cfg), cfg, bootstrap_seed)
     if missing:
         raise DribbleError("nominal-walk: the excitation leaves axes unidentified: "
                            + "; ".join(f"{a}: {why}" for a, why in missing.items()))

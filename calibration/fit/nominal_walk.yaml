@@ -1,0 +1,58 @@
+# The nominal simulated walk's response to the calibration excitation (calibration/fit/fit.yaml):
+# measured by `dribble calibrate nominal-walk` (calibration/fit/nominal_walk.py); do not edit.
+# gain = achieved / requested, bias = achieved − gain·requested (mm/s, deg/s for vtheta), lag from
+# request to motion; 95 % intervals by moving-block bootstrap over the pooled logs.
+vx:
+  gain: 1.03769
+  gain_ci95:
+  - 1.03201
+  - 1.04627
+  bias: 0.3174
+  lag_ms: 205.01
+  lag_ci95_ms:
+  - 195.53
+  - 217.26
+  residual_rms: 5.2543
+  n: 10475
+vy:
+  gain: 0.97338
+  gain_ci95:
+  - 0.97074
+  - 1.02156
+  bias: 1.3873
+  lag_ms: 247.96
+  lag_ci95_ms:
+  - 203.92
+  - 271.03
+  residual_rms: 6.0459
+  n: 10475
+vtheta:
+  gain: 0.97226
+  gain_ci95:
+  - 0.96627
+  - 0.98124
+  bias: 0.1291
+  lag_ms: 225.6
+  lag_ci95_ms:
+  - 221.73
+  - 231.19
+  residual_rms: 1.3925
+  n: 10475
+provenance:
+  command: dribble calibrate nominal-walk --out calibration/fit/nominal_walk.yaml
+  revision: 1048d5e
+  date: '2026-12-16T04:11:32+00:00'
+  machine: vm (x86_64, 2 cores)
+  seeds:
+  - 101
+  - 102
+  - 103
+  - 104
+  - 105
+  logs:
+  - runs/nominal_walk/938de1a8a8f0/nominal-101.mcap
+  - runs/nominal_walk/938de1a8a8f0/nominal-102.mcap
+  - runs/nominal_walk/938de1a8a8f0/nominal-103.mcap
+  - runs/nominal_walk/938de1a8a8f0/nominal-104.mcap
+  - runs/nominal_walk/938de1a8a8f0/nominal-105.mcap
+  settings_digest: 938de1a8a8f01945195bc46c201643af8191bdf9c6c3f94069133f59c26f095b

@@ -15,16 +15,16 @@ vx:
   residual_rms: 5.2543
   n: 10475
 vy:
-  gain: 0.97338
+  gain: 1.01376
   gain_ci95:
-  - 0.97074
-  - 1.02156
-  bias: 1.3873
-  lag_ms: 247.96
+  - 0.97853
+  - 1.03516
+  bias: 1.6976
+  lag_ms: 259.27
   lag_ci95_ms:
-  - 203.92
-  - 271.03
-  residual_rms: 6.0459
+  - 210.58
+  - 303.18
+  residual_rms: 8.6932
   n: 10475
 vtheta:
   gain: 0.97226
@@ -40,8 +40,8 @@ vtheta:
   n: 10475
 provenance:
   command: dribble calibrate nominal-walk --out calibration/fit/nominal_walk.yaml
-  revision: 1048d5e
-  date: '2026-12-16T04:11:32+00:00'
+  revision: 600d4b6
+  date: '2026-12-16T04:23:47+00:00'
   machine: vm (x86_64, 2 cores)
   seeds:
   - 101
@@ -50,9 +50,9 @@ provenance:
   - 104
   - 105
   logs:
-  - runs/nominal_walk/938de1a8a8f0/nominal-101.mcap
-  - runs/nominal_walk/938de1a8a8f0/nominal-102.mcap
-  - runs/nominal_walk/938de1a8a8f0/nominal-103.mcap
-  - runs/nominal_walk/938de1a8a8f0/nominal-104.mcap
-  - runs/nominal_walk/938de1a8a8f0/nominal-105.mcap
-  settings_digest: 938de1a8a8f01945195bc46c201643af8191bdf9c6c3f94069133f59c26f095b
+  - runs/nominal_walk/bdaf629d4302/nominal-101.mcap
+  - runs/nominal_walk/bdaf629d4302/nominal-102.mcap
+  - runs/nominal_walk/bdaf629d4302/nominal-103.mcap
+  - runs/nominal_walk/bdaf629d4302/nominal-104.mcap
+  - runs/nominal_walk/bdaf629d4302/nominal-105.mcap
+  settings_digest: bdaf629d4302cebd54a5ca72120532f945e9f30787f60a1f2bc3668fd7743b40

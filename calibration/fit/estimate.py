@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import datetime
 import math
 from pathlib import Path
 from typing import Sequence
@@ -80,7 +81,11 @@ def calibrate(logs: Sequence[str], baseline: Sequence[str] = (), reference: str 
                              p_lat.residual_rms, p_lat.n)
     values["percept.ball_noise_scale"] = noise
     values["percept.latency_ms"] = p_lat
+    from dribble.core.provenance import git_revision
+    made = (f"at {git_revision()} on "
+            f"{datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0).isoformat()}")
     return {"logs": list(logs), "baseline": list(baseline), "reference": reference, "relative_to": relative_to,
+            "made": made,
             "values": {k: v.as_dict() for k, v in values.items()},
             "not_identified": {**{f"walk {a}": why for a, why in missing.items()},
                                "percept.pose_noise_scale": "not fitted", "joint_offsets_deg": "not fitted",
@@ -106,7 +111,7 @@ def calibration_tree(result: dict, name: str) -> dict:
             "percept": {"ball_noise_scale": round(v["percept.ball_noise_scale"], 4),
                         "latency_ms": round(v["percept.latency_ms"], 1)},
             "ball": {"deceleration_m_s2": round(v["ball.deceleration_m_s2"], 4)},
-            "provenance": {"source": f"dribble calibrate ({result['relative_to']})",
+            "provenance": {"source": f"dribble calibrate {result['made']} ({result['relative_to']})",
                            "logs": result["logs"] + [f"baseline: {b}" for b in result["baseline"]],
                            "segments": result["segments"], "fits": fits}}
 

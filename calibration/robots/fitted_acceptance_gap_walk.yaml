@@ -5,41 +5,47 @@ calibration:
   reference: calibration/sim/sim_default.yaml
   walk:
     speed_scale:
-    - 0.8381
-    - 1.0
-    - 1.0
-    speed_bias_x_mm_s: 0.486
-    request_latency_ms: 85.6
+    - 0.8629
+    - 0.9948
+    - 0.9988
+    speed_bias_x_mm_s: 0.198
+    speed_bias_y_mm_s: 0.033
+    speed_bias_theta_deg_s: 0.093
+    request_latency_ms: 101.7
   percept:
-    ball_noise_scale: 1.0297
+    ball_noise_scale: 1.0015
     latency_ms: 0.0
   ball:
-    deceleration_m_s2: 0.2866
+    deceleration_m_s2: 0.3
   provenance:
-    source: dribble calibrate (relative to --baseline logs)
+    source: dribble calibrate at 43b3593 on 2026-12-16T04:29:06+00:00 (relative to --baseline logs)
     logs:
     - runs/calibration_logs/acceptance_gap_walk-11.mcap
     - runs/calibration_logs/acceptance_gap_walk-12.mcap
     - 'baseline: runs/calibration_logs/nominal-11.mcap'
     - 'baseline: runs/calibration_logs/nominal-12.mcap'
     segments:
-    - 'runs/calibration_logs/acceptance_gap_walk-11.mcap: walk 0.79-8.48 s'
-    - 'runs/calibration_logs/acceptance_gap_walk-12.mcap: walk 0.79-8.48 s'
-    - 'runs/calibration_logs/acceptance_gap_walk-11.mcap: free roll 0.19-2.52 s'
-    - 'runs/calibration_logs/acceptance_gap_walk-12.mcap: free roll 0.19-2.52 s'
-    - 'runs/calibration_logs/acceptance_gap_walk-11.mcap: 245 ball percepts 0.04-9.90 s'
-    - 'runs/calibration_logs/acceptance_gap_walk-12.mcap: 255 ball percepts 0.00-9.94 s'
+    - 'runs/calibration_logs/acceptance_gap_walk-11.mcap: walk 0.79-20.48 s'
+    - 'runs/calibration_logs/acceptance_gap_walk-12.mcap: walk 0.79-20.48 s'
+    - 'runs/calibration_logs/acceptance_gap_walk-11.mcap: free roll 0.35-2.67 s'
+    - 'runs/calibration_logs/acceptance_gap_walk-12.mcap: free roll 0.35-2.67 s'
+    - 'runs/calibration_logs/acceptance_gap_walk-11.mcap: 374 ball percepts 0.04-15.14 s'
+    - 'runs/calibration_logs/acceptance_gap_walk-12.mcap: 384 ball percepts 0.00-15.24 s'
     fits:
-    - walk.speed_scale[0] = 0.8381 (95 % CI 0.8191..0.8538, residual rms 4.07, n=1790)
-    - walk.speed_bias_x_mm_s = 0.486 (95 % CI -1.243..1.952, residual rms 4.07, n=1790)
-    - walk.latency_ms[vx] = 85.58 (95 % CI 72.02..103.4, residual rms 4.07, n=1790)
-    - walk.request_latency_ms = 85.58 (95 % CI 72.02..103.4, residual rms 4.07, n=1790)
-    - ball.deceleration_m_s2 = 0.2866 (95 % CI 0.2833..0.2899, residual rms 0.0242, n=468)
-    - percept.ball_noise_scale = 1.03 (95 % CI 0.9846..1.075, residual rms 1.03, n=1000)
-    - percept.latency_ms = 0 (95 % CI 0..10, residual rms 10, n=500)
-    - 'walk vy: request std 0 below 25 (axis not excited)'
-    - 'walk vtheta: request std 0 below 0.14 (axis not excited)'
+    - walk.speed_scale[0] = 0.8629 (95 % CI 0.8518..0.8757, residual rms 5.24, n=4190)
+    - walk.speed_bias_x_mm_s = 0.1976 (95 % CI -0.6913..1.139, residual rms 5.24, n=4190)
+    - walk.latency_ms[vx] = 103.7 (95 % CI 80.44..125.5, residual rms 5.24, n=4190)
+    - walk.speed_scale[1] = 0.9948 (95 % CI 0.9391..1.045, residual rms 8.78, n=4190)
+    - walk.speed_bias_y_mm_s = 0.03263 (95 % CI -1.645..1.864, residual rms 8.78, n=4190)
+    - walk.latency_ms[vy] = 101.3 (95 % CI 13.39..153.6, residual rms 8.78, n=4190)
+    - walk.speed_scale[2] = 0.9988 (95 % CI 0.9878..1.009, residual rms 0.0257, n=4190)
+    - walk.speed_bias_theta_deg_s = 0.09349 (95 % CI -0.1477..0.2707, residual rms 1.47, n=4190)
+    - walk.latency_ms[vtheta] = 101.4 (95 % CI 94.5..113.3, residual rms 0.0257, n=4190)
+    - walk.request_latency_ms = 101.7 (95 % CI 93.12..110.3, residual rms 5.91, n=12570)
+    - ball.deceleration_m_s2 = 0.3 (95 % CI 0.2997..0.3002, residual rms 0.00193, n=466)
+    - percept.ball_noise_scale = 1.001 (95 % CI 0.9658..1.037, residual rms 1, n=1516)
+    - percept.latency_ms = 0 (95 % CI 0..10, residual rms 10, n=758)
     - 'percept.pose_noise_scale: not fitted'
     - 'joint_offsets_deg: not fitted'
     - 'foot_selector: not fitted (behaviour adjustment, set by hand)'
-    - 'flc: not fitted (behaviour adjustment, set by hand)'
+    - 'flc: not fitted (behaviour adjustment, tuned by dribble tune-compensation)'

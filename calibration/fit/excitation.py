@@ -61,9 +61,11 @@ def record_excitation_log(path: str | Path, overlays: Sequence[str] = (), seed: 
     if path.exists():
         raise DribbleError(f"{path}: exists (calibration logs are never overwritten)")
     path.parent.mkdir(parents=True, exist_ok=True)
+    partial = path.with_name(path.name + ".partial")   # renamed when complete: an interrupted log is not kept
+    partial.unlink(missing_ok=True)
     settings = simulation_settings(load_settings(robot, location, scenario, list(overlays)).settings)
     session = SimSession(settings, SpeedSteps(ex.schedule))
-    recorder = make_recorder(path, session.settings, seed, "calibration-excitation")
+    recorder = make_recorder(partial, session.settings, seed, "calibration-excitation")
     session.loop.observers = (recorder, GroundTruthTap(recorder, session.backend.ground_truth))
     state = {"launched": not launch_ball or ex.ball_launch_speed_mm_s == 0.0}
 
@@ -80,7 +82,11 @@ def record_excitation_log(path: str | Path, overlays: Sequence[str] = (), seed: 
     scene = SimpleNamespace(robot_x_mm=rx, robot_y_mm=ry, robot_theta=0.0, ball_x_mm=bx, ball_y_mm=by)
     try:
         with session:
-            session.episode(scene, seed, lambda gt: "done" if gt.t_ns * 1e-9 >= length else None, length)
+            run = session.episode(scene, seed, lambda gt: "done" if gt.t_ns * 1e-9 >= length else None, length)
     finally:
         recorder.close()
+    if run.reason != "done":
+        partial.unlink(missing_ok=True)
+        raise DribbleError(f"{path}: the calibration walk ended early ({run.reason}); nothing kept")
+    partial.replace(path)
     return path

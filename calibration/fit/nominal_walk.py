@@ -131,10 +131,7 @@ def measure(out: Path, seeds: Sequence[int] | None = None, log_dir: Path | None 
         if not p.exists():
             if progress:
                 sys.stderr.write(f"nominal-walk: recording {p}\n")
-            tmp = p.with_name(p.name + ".partial")
-            tmp.unlink(missing_ok=True)
-            record_excitation_log(tmp, seed=s)
-            tmp.replace(p)
+            record_excitation_log(p, seed=s)
         logs.append(p)
     series = [read_series(p) for p in logs]
     fits, missing, _ = fit.walk_fits(series, fit.walk_ramps(settings.motion.walking, cfg), cfg, bootstrap_seed)

@@ -53,6 +53,8 @@ def register(sub) -> None:
                         "plays (default sim)")
     r.add_argument("--seed", type=int, default=1, help="noise seed")
     r.add_argument("--duration-s", type=float, help="shorter than the excitation (default: its duration)")
+    r.add_argument("--keep-existing", action="store_true",
+                   help="an existing --out log is kept and nothing is recorded (resuming a series of recordings)")
     add_json_argument(r)
     add_config_arguments(r)
     r.set_defaults(handler=_record)
@@ -102,10 +104,16 @@ def _record(args: argparse.Namespace) -> int:
     if args.duration_s is not None and not args.duration_s > 0.0:
         raise DribbleError(f"--duration-s {args.duration_s:g}: must be positive")
     name, overlays = resolve_profile(args.profile)
+    if args.keep_existing and args.out.is_file():
+        if args.json:
+            print_json({"output": str(args.out), "profile": name, "seed": args.seed, "kept": True})
+        else:
+            print(f"kept {args.out} (exists)")
+        return 0
     path = record_excitation_log(args.out, tuple(args.config) + tuple(overlays), seed=args.seed, robot=args.robot,
                                  location=args.location, scenario=args.scenario, duration_s=args.duration_s)
     if args.json:
-        print_json({"output": str(path), "profile": name, "seed": args.seed})
+        print_json({"output": str(path), "profile": name, "seed": args.seed, "kept": False})
     else:
         print(f"wrote {path} (profile {name}, seed {args.seed})")
     return 0

@@ -53,6 +53,14 @@ excitation:                    # the scripted walk of the calibration logs (cali
     - {at_s: 18.5, mode: walk, vx_mm_s: 0.0, vy_mm_s: 0.0, vtheta_deg_s: 80.0}
     - {at_s: 20.5, mode: stand, vx_mm_s: 0.0, vy_mm_s: 0.0, vtheta_deg_s: 0.0}
 
+acceptance:                    # the recovery check (tests/calibration, results/calibration.md section 1): fitted
+                               # values of known perturbations within these of the truth
+  speed_scale_rel: 0.10        # |fitted / true - 1|, per walk axis
+  latency_ms: 20.0             # |fitted - true| of the request latency
+  ball_noise_scale_rel: 0.10
+  deceleration_rel: 0.10
+  nominal_speed_scale_rel: 0.05  # a nominal log against the measured nominal walk: scale within 5 % of 1
+
 nominal_walk:                  # the nominal simulated walk's response (used when `dribble calibrate` gets no
                                # --baseline logs), measured by `dribble calibrate nominal-walk`
   file: calibration/fit/nominal_walk.yaml

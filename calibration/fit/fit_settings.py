@@ -103,6 +103,17 @@ class ExcitationSettings:
 
 
 @dataclass(frozen=True)
+class AcceptanceSettings:
+    """Tolerances of the recovery check: a fit of known perturbations is within these of the truth."""
+
+    speed_scale_rel: float = param(gt=0.0, hi=1.0, doc="|fitted / true − 1| per walk axis")
+    latency_ms: float = param(gt=0.0, hi=1000.0, unit="ms", doc="|fitted − true| request latency")
+    ball_noise_scale_rel: float = param(gt=0.0, hi=1.0)
+    deceleration_rel: float = param(gt=0.0, hi=1.0)
+    nominal_speed_scale_rel: float = param(gt=0.0, hi=1.0, doc="a nominal log's scale against 1")
+
+
+@dataclass(frozen=True)
 class NominalWalkSettings:
     file: str = param(doc="the nominal walk's measured response (dribble calibrate nominal-walk)")
     seeds: tuple[int, ...] = param(lo=0, hi=2**31 - 1, doc="noise seeds of the nominal logs it is measured from")
@@ -121,6 +132,7 @@ class FitSettings:
     ball: BallFitSettings
     percept: PerceptFitSettings
     excitation: ExcitationSettings
+    acceptance: AcceptanceSettings
     nominal_walk: NominalWalkSettings
 
 

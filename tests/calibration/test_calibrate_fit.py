@@ -50,12 +50,13 @@ def test_calibrate_recovers_known_perturbations(logs, capsys):
     assert rc == 0, err
     result = json.loads(stdout)  # exactly one JSON object
     v = {k: e["value"] for k, e in result["values"].items()}
-    assert v["walk.speed_scale[0]"] == pytest.approx(0.85, rel=0.10)
-    assert v["walk.speed_scale[1]"] == pytest.approx(1.0, rel=0.10)   # sideways and turning not perturbed
-    assert v["walk.speed_scale[2]"] == pytest.approx(1.0, rel=0.10)
-    assert abs(v["walk.request_latency_ms"] - 100.0) <= 20.0
-    assert v["percept.ball_noise_scale"] == pytest.approx(2.0, rel=0.10)
-    assert v["ball.deceleration_m_s2"] == pytest.approx(0.5, rel=0.10)
+    tol, true = load_fit_settings().acceptance, read_calibration(GAP)
+    assert true.walk.speed_scale == (0.85, 1.0, 1.0)   # forward perturbed; sideways and turning not
+    for k in range(3):
+        assert v[f"walk.speed_scale[{k}]"] == pytest.approx(true.walk.speed_scale[k], rel=tol.speed_scale_rel), k
+    assert abs(v["walk.request_latency_ms"] - true.walk.request_latency_ms) <= tol.latency_ms
+    assert v["percept.ball_noise_scale"] == pytest.approx(true.percept.ball_noise_scale, rel=tol.ball_noise_scale_rel)
+    assert v["ball.deceleration_m_s2"] == pytest.approx(true.ball.deceleration_m_s2, rel=tol.deceleration_rel)
     for e in result["values"].values():
         assert e["ci95"][0] <= e["ci95"][1] and e["n"] > 0
     assert not [k for k in result["not_identified"] if k.startswith("walk")]  # the excitation moves every axis
@@ -73,13 +74,14 @@ def test_nominal_log_fits_the_nominal_robot(logs, capsys):
     assert rc == 0, err
     result = json.loads(stdout)
     v = {k: e["value"] for k, e in result["values"].items()}
+    tol = load_fit_settings().acceptance
     for k in range(3):
-        assert v[f"walk.speed_scale[{k}]"] == pytest.approx(1.0, rel=0.05), k
+        assert v[f"walk.speed_scale[{k}]"] == pytest.approx(1.0, rel=tol.nominal_speed_scale_rel), k
     for axis in ("vx", "vy", "vtheta"):
-        assert abs(v[f"walk.latency_ms[{axis}]"]) <= 20.0, axis
-    assert abs(v["walk.request_latency_ms"]) <= 20.0
-    assert v["percept.ball_noise_scale"] == pytest.approx(1.0, rel=0.10)
-    assert v["ball.deceleration_m_s2"] == pytest.approx(0.3, rel=0.10)
+        assert abs(v[f"walk.latency_ms[{axis}]"]) <= tol.latency_ms, axis
+    assert abs(v["walk.request_latency_ms"]) <= tol.latency_ms
+    assert v["percept.ball_noise_scale"] == pytest.approx(1.0, rel=tol.ball_noise_scale_rel)
+    assert v["ball.deceleration_m_s2"] == pytest.approx(0.3, rel=tol.deceleration_rel)
     assert "nominal_walk.yaml" in result["relative_to"]
 
 

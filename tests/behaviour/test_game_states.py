@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from behaviour.game_states import MatchCognition, create_match_cognition, reentry_pose
+from behaviour.game_states import MatchCognition, reentry_pose
 from dribble.core.game_state import (
     CompetitionPhase,
     CompetitionType,
@@ -22,6 +22,7 @@ from dribble.core.game_state import (
 )
 from dribble.core.representations import BallPercept, MotionMode, Odometry, RobotPose, SensorFrame
 from dribble.robot.configuration import load_settings
+from dribble.robot.stack import build_cognition
 
 FRAME_NS = 33_333_333
 
@@ -82,7 +83,7 @@ def still(out) -> bool:
 
 
 def test_initial_and_standby_stand_set_stands_and_tracks_the_ball(settings):
-    d = Driver(create_match_cognition(settings))
+    d = Driver(build_cognition(settings, provider="match"))
     for state in (GameState.INITIAL, GameState.STANDBY):
         out = d.run(1.0, state)
         assert still(out) and out.match_state.action is MatchAction.STAND and out.match_state.state is state
@@ -92,27 +93,27 @@ def test_initial_and_standby_stand_set_stands_and_tracks_the_ball(settings):
 
 
 def test_ready_walks_to_the_kick_off_position_of_the_kicking_side(settings):
-    d = Driver(create_match_cognition(settings), pose=(-750.0, 3000.0, -0.5 * math.pi))
+    d = Driver(build_cognition(settings, provider="match"), pose=(-750.0, 3000.0, -0.5 * math.pi))
     out = d.run(1.0, GameState.READY, kicking=KickingTeam.OURS)
     assert out.match_state.action is MatchAction.WALK_TO_POSITION and out.motion_request.mode is MotionMode.WALK
-    d2 = Driver(create_match_cognition(settings), pose=(-300.0, 0.0, 0.0))     # standing on our kick-off spot
+    d2 = Driver(build_cognition(settings, provider="match"), pose=(-300.0, 0.0, 0.0))  # on our kick-off spot
     assert still(d2.run(1.0, GameState.READY, kicking=KickingTeam.OURS))
     out = d2.run(1.0, GameState.READY, kicking=KickingTeam.THEIRS)             # theirs: back to (-1000, 0)
     assert out.match_state.action is MatchAction.WALK_TO_POSITION
-    d3 = Driver(create_match_cognition(settings), pose=None)                    # no pose estimate: localise
+    d3 = Driver(build_cognition(settings, provider="match"), pose=None)                    # no pose estimate: localise
     out = d3.run(1.0, GameState.READY)
     assert still(out) and out.match_state.action is MatchAction.LOCALISE
 
 
 def test_playing_our_kick_off_dribbles_at_once(settings):
-    d = Driver(create_match_cognition(settings))
+    d = Driver(build_cognition(settings, provider="match"))
     out = d.run(1.0, GameState.PLAYING, kicking=KickingTeam.OURS)
     assert out.match_state.ball_free and out.match_state.action is MatchAction.DRIBBLE
     assert out.motion_request.mode is MotionMode.WALK and out.behaviour_state is not None
 
 
 def test_their_kick_off_waits_until_the_ball_has_moved(settings):
-    d = Driver(create_match_cognition(settings))
+    d = Driver(build_cognition(settings, provider="match"))
     out = d.run(2.0, GameState.PLAYING, kicking=KickingTeam.THEIRS, ball=(1000.0, 0.0))
     assert not out.match_state.ball_free and still(out) and out.match_state.action is MatchAction.WAIT
     out = d.run(1.0, GameState.PLAYING, kicking=KickingTeam.THEIRS, ball=(1100.0, 0.0))   # 100 mm: not enough
@@ -124,7 +125,7 @@ def test_their_kick_off_waits_until_the_ball_has_moved(settings):
 
 
 def test_their_set_play_too_close_to_the_ball_steps_away(settings):
-    d = Driver(create_match_cognition(settings))
+    d = Driver(build_cognition(settings, provider="match"))
     out = d.run(1.0, GameState.PLAYING, kicking=KickingTeam.NONE, set_play=SetPlay.KICK_IN, ball=(300.0, 100.0))
     assert out.match_state.action is MatchAction.KEEP_AWAY and not out.match_state.ball_free
     r = out.motion_request
@@ -132,7 +133,7 @@ def test_their_set_play_too_close_to_the_ball_steps_away(settings):
 
 
 def test_penalised_stops_in_the_frame_the_packet_arrives_and_relocalises_when_unpenalised(settings):
-    cog = create_match_cognition(settings)
+    cog = build_cognition(settings, provider="match")
     d = Driver(cog)
     out = d.run(2.0, GameState.PLAYING, ball=(600.0, 0.0))
     assert out.motion_request.mode is MotionMode.WALK and out.match_state.action is MatchAction.DRIBBLE
@@ -151,13 +152,13 @@ def test_penalised_stops_in_the_frame_the_packet_arrives_and_relocalises_when_un
 
 
 def test_finished_sits_down(settings):
-    d = Driver(create_match_cognition(settings))
+    d = Driver(build_cognition(settings, provider="match"))
     out = d.run(1.0, GameState.FINISHED)
     assert out.motion_request.mode is MotionMode.SIT and out.match_state.action is MatchAction.SIT
 
 
 def test_without_a_gamecontroller_stand_or_play_as_configured(settings):
-    d = Driver(create_match_cognition(settings))
+    d = Driver(build_cognition(settings, provider="match"))
     out = d.step(ball=(600.0, 0.0))
     assert still(out) and not out.match_state.connected and out.match_state.state is GameState.INITIAL
     d.run(1.0, GameState.PLAYING, ball=(600.0, 0.0))
@@ -166,14 +167,14 @@ def test_without_a_gamecontroller_stand_or_play_as_configured(settings):
         out = d.step(ball=(600.0, 0.0))
     assert not out.match_state.connected and still(out) and out.status_report is None
     play = dataclasses.replace(settings, match=dataclasses.replace(settings.match, without_gamecontroller="play"))
-    d2 = Driver(create_match_cognition(play))
+    d2 = Driver(build_cognition(play, provider="match"))
     for _ in range(30):
         out = d2.step(ball=(600.0, 0.0))
     assert out.match_state.action is MatchAction.DRIBBLE and out.motion_request.mode is MotionMode.WALK
 
 
 def test_fallen_robot_requests_no_walk_and_reports_fallen(settings):
-    d = Driver(create_match_cognition(settings))
+    d = Driver(build_cognition(settings, provider="match"))
     z = (0.0,) * 25
     lying = SensorFrame(t_ns=0, frame=0, joint_angles=z, joint_currents=z, joint_temperatures=z,
                         gyroscope=(0.0, 0.0, 0.0), accelerometer=(0.0, 0.0, 9806.65), torso_angles=(0.0, 1.4),

@@ -16,9 +16,12 @@ TRAIN_SEED = 2014
 VALIDATION_SEED_BLOCK = 1     # held out: block 0 was used while aim_depth_mm was chosen, block 7 by tune-compensation
 KINEMATIC_TRAIN = ("--all", "--episodes", "300", "--runs", "10", "--sim", "kinematic", "--seed", str(TRAIN_SEED),
                    "--eval-episodes", "10")
+#: the variant with half the runs (it is the side study; budget of one campaign on the 2-core machine)
+KINEMATIC_TRAIN_BALL_OUT = tuple("5" if a == "10" and KINEMATIC_TRAIN[i - 1] == "--runs" else a
+                                 for i, a in enumerate(KINEMATIC_TRAIN)) + ("--episode-end", "ball-out")
 PYBULLET_TRAIN = ("--all", "--episodes", "50", "--runs", "4", "--sim", "pybullet", "--seed", str(TRAIN_SEED),
                   "--eval-episodes", "5")
-VALIDATION = ("--scenes", "1,2,3", "--runs", "50", "--seed", str(VALIDATION_SEED_BLOCK))
+VALIDATION = ("--scenes", "1,2,3", "--runs", "25", "--seed", str(VALIDATION_SEED_BLOCK))
 COMBOS = ("M1-R1", "M1-R2", "M2-R1", "M2-R2")
 
 
@@ -61,9 +64,9 @@ def ball_pushing_kinematic(ctx: Context) -> None:
                  "ball_pushing_kinematic_ball_out_curves.png", "ball_pushing_kinematic_ball_out_policy_M1-R1.png",
                  "ball_pushing_kinematic_ball_out_policy_M1-R2.png"),
         doc="the same training with a ball-out ending (the ball leaving the field ends the episode as a failure, "
-            "with the worst-case failure reward) instead of the paper's episode")
+            "with the worst-case failure reward) instead of the paper's episode; 5 runs")
 def ball_pushing_kinematic_ball_out(ctx: Context) -> None:
-    _train(ctx, KINEMATIC_TRAIN + ("--episode-end", "ball-out"), "ball_pushing_kinematic_ball_out")
+    _train(ctx, KINEMATIC_TRAIN_BALL_OUT, "ball_pushing_kinematic_ball_out")
 
 
 @target("ball_pushing_pybullet", minutes=50, pybullet=True,
@@ -73,6 +76,27 @@ def ball_pushing_kinematic_ball_out(ctx: Context) -> None:
             "evaluation, constant-speed baselines")
 def ball_pushing_pybullet(ctx: Context) -> None:
     _train(ctx, PYBULLET_TRAIN, "ball_pushing_pybullet")
+
+
+DEFAULT_POLICY = Path("behaviour/rl/policies/m1_r1.npz")
+
+
+@target("default_policy", minutes=0.1, pybullet=True, outputs=("default_policy.md",),
+        depends=("ball_pushing_pybullet",),
+        doc="the shipped pushing policy behaviour/rl/policies/m1_r1.npz: the pybullet M1-R1 run with the lowest "
+            "mean F over its last 10 % training episodes (training curve, not the held-out evaluation)")
+def default_policy(ctx: Context) -> None:
+    from dribble.core.paths import PROJECT_ROOT
+    from dribble.offline.training.export import export_policy
+    train = ctx.work_root / "ball_pushing_pybullet" / "train"
+    command = "dribble " + " ".join(("train", *PYBULLET_TRAIN, "--out", str(train)))
+    meta = export_policy(PROJECT_ROOT / train, "M1-R1", PROJECT_ROOT / DEFAULT_POLICY, command, ctx.revision)
+    ctx.write("default_policy.md", "\n".join([
+        "# The shipped pushing policy", "",
+        f"`{DEFAULT_POLICY}` — model {meta['model']}, reward {meta['reward']}, trained in {meta['simulator']} by "
+        f"`{command}`.", "",
+        f"Chosen run: {meta['selected_run']} — {meta['selection']}.", "",
+        "The validation targets (validation_sim, validation_robot_like) play this file.", ""]))
 
 
 def _validate(ctx: Context, profile: str, pushing: str, folder: str) -> dict:
@@ -96,16 +120,16 @@ def _validation_headline(ctx: Context, summary: dict, profile: str, name: str) -
         "s", e["seeds"]))
 
 
-@target("validation_sim", minutes=25, pybullet=True,
+@target("validation_sim", minutes=25, pybullet=True, depends=("default_policy",),
         outputs=("validation_sim/", "validation_sim/validation.md", "validation_sim/summary.json"),
-        doc="Table 5 in the simulator: scenes 1-3 x 50 jittered runs (seed block 1), the shipped policy against "
+        doc="Table 5 in the simulator: scenes 1-3 x 25 jittered runs (seed block 1), the shipped policy against "
             "constant 100 mm/s, linear and FLC pushing; reference walks for t_walk")
 def validation_sim(ctx: Context) -> None:
     s = _validate(ctx, "sim", "policy,constant:100,linear,flc", "validation_sim")
     _validation_headline(ctx, s, "sim", "validation_scene1_sim_policy_t_f")
 
 
-@target("validation_robot_like", minutes=25, pybullet=True,
+@target("validation_robot_like", minutes=25, pybullet=True, depends=("default_policy",),
         outputs=("validation_robot_like/", "validation_robot_like/validation.md",
                  "validation_robot_like/summary.json"),
         doc="the same with the robot-like profile (the simulator standing in for the physical NAO); the policy "
@@ -161,6 +185,23 @@ def sim_walk_trials(ctx: Context) -> None:
         doc="the walking trials with the finer physics scenario (sim-fine-physics)")
 def sim_walk_trials_fine_physics(ctx: Context) -> None:
     _walk_trials(ctx, "sim_walk_trials_fine_physics", "--scenario", "sim-fine-physics")
+
+
+def _kick_test(ctx: Context, stem: str, *extra: str) -> None:
+    md, png = ctx.work / f"{stem}.md", ctx.work / f"{stem}.png"
+    proc = ctx.dribble("sim", "kick-test", *extra, "--md", md, "--png", png, "--json")
+    (ctx.work / f"{stem}.json").write_text(proc.stdout, encoding="utf-8")
+    for f in (md, png, ctx.work / f"{stem}.json"):
+        ctx.publish(f)
+
+
+@target("kick_test", minutes=8, pybullet=True,
+        outputs=tuple(f"kick_test_{b}.{x}" for b in ("orange_65mm", "spl_100mm") for x in ("md", "json", "png")),
+        doc="the ball's launch and roll-out when the walking robot runs into a resting ball, both ball profiles "
+            "(results/ball_contact.md discusses them)")
+def kick_test(ctx: Context) -> None:
+    _kick_test(ctx, "kick_test_orange_65mm")
+    _kick_test(ctx, "kick_test_spl_100mm", "--scenario", "spl-ball")
 
 
 @target("paper_comparison", minutes=0.1, pybullet=False, outputs=("paper_comparison.md",),

@@ -19,7 +19,9 @@ KINEMATIC_TRAIN = ("--all", "--episodes", "300", "--runs", "10", "--sim", "kinem
 #: the variant with half the runs (it is the side study; budget of one campaign on the 2-core machine)
 KINEMATIC_TRAIN_BALL_OUT = tuple("5" if a == "10" and KINEMATIC_TRAIN[i - 1] == "--runs" else a
                                  for i, a in enumerate(KINEMATIC_TRAIN)) + ("--episode-end", "ball-out")
-PYBULLET_TRAIN = ("--all", "--episodes", "50", "--runs", "4", "--sim", "pybullet", "--seed", str(TRAIN_SEED),
+#: the shipped policy's combination only: the four combinations are compared in the kinematic model (a 2-core
+#: campaign cannot afford 16 pybullet runs of 4-5 min each beside everything else)
+PYBULLET_TRAIN = ("--model", "M1", "--reward", "R1", "--episodes", "50", "--runs", "4", "--sim", "pybullet", "--seed", str(TRAIN_SEED),
                   "--eval-episodes", "5")
 VALIDATION = ("--scenes", "1,2,3", "--runs", "25", "--seed", str(VALIDATION_SEED_BLOCK))
 COMBOS = ("M1-R1", "M1-R2", "M2-R1", "M2-R2")
@@ -69,11 +71,11 @@ def ball_pushing_kinematic_ball_out(ctx: Context) -> None:
     _train(ctx, KINEMATIC_TRAIN_BALL_OUT, "ball_pushing_kinematic_ball_out")
 
 
-@target("ball_pushing_pybullet", minutes=50, pybullet=True,
+@target("ball_pushing_pybullet", minutes=25, pybullet=True,
         outputs=("ball_pushing_pybullet.md", "ball_pushing_pybullet.json", "ball_pushing_pybullet_curves.png",
-                 "ball_pushing_pybullet_policy_M1-R1.png", "ball_pushing_pybullet_policy_M1-R2.png"),
-        doc="SARSA(λ) ball pushing in pybullet, all four combinations, 4 runs x 50 episodes, greedy held-out "
-            "evaluation, constant-speed baselines")
+                 "ball_pushing_pybullet_policy_M1-R1.png"),
+        doc="SARSA(λ) ball pushing in pybullet, M1-R1 (the shipped policy's combination), 4 runs x 50 episodes, "
+            "greedy held-out evaluation, constant-speed baselines on the same seeds")
 def ball_pushing_pybullet(ctx: Context) -> None:
     _train(ctx, PYBULLET_TRAIN, "ball_pushing_pybullet")
 

@@ -103,3 +103,22 @@ def test_results_cli_lists_and_refuses_unknown_targets(capsys):
     assert {t["name"] for t in info["targets"]} >= {"validation_sim", "paper_comparison"}
     assert main(["results", "--only", "nope"]) == 2
     assert "unknown results target(s) nope" in capsys.readouterr().err
+
+
+def test_an_interrupted_campaign_interrupts_its_command_too(tmp_path):
+    """Ctrl-C (or SIGTERM) of `dribble results` reaches the command it runs: the command stops (and cancels its
+    sweep's workers) instead of being killed and leaving them computing."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    sock, pidfile = tmp_path / "lola.sock", tmp_path / "pid"
+    probe = subprocess.Popen([sys.executable, "-m", "tests.support.results_interrupt", str(sock), str(pidfile)])
+    deadline = time.monotonic() + 60
+    while not sock.exists() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert sock.exists(), "the command did not start"
+    probe.send_signal(signal.SIGINT)
+    assert probe.wait(timeout=60) == 130
+    # the command shut down on its own (a killed fake-lola leaves its socket file behind) and nobody serves it
+    assert not sock.exists()

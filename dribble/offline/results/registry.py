@@ -23,6 +23,7 @@ import json
 import os
 import shlex
 import shutil
+import signal
 import subprocess
 import sys
 from dataclasses import dataclass, field
@@ -36,6 +37,8 @@ from dribble.offline.executor import without_executor_options
 RESULTS_DIR = PROJECT_ROOT / "results"
 WORK_DIR = Path("runs") / "results"
 HEADLINE_FILE = "headline.json"
+#: how long an interrupted command may take to cancel its sweep before it is killed (s)
+INTERRUPT_GRACE_S = 60.0
 
 
 @dataclass(frozen=True)
@@ -115,8 +118,21 @@ class Context:
         sys.stderr.flush()
         env = dict(os.environ)
         env["PYTHONPATH"] = str(PROJECT_ROOT) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
-        proc = subprocess.run([sys.executable, "-m", "dribble.cli", *args], cwd=PROJECT_ROOT, env=env,
-                              stdout=subprocess.PIPE, text=True)
+        proc = subprocess.Popen([sys.executable, "-m", "dribble.cli", *args], cwd=PROJECT_ROOT, env=env,
+                                stdout=subprocess.PIPE, text=True)
+        try:
+            stdout, _ = proc.communicate()
+        except BaseException:
+            # Ctrl-C or SIGTERM of the campaign: the command gets Ctrl-C too, so its executor cancels and stops its
+            # worker processes and keeps the finished runs (a killed command would leave its workers computing)
+            proc.send_signal(signal.SIGINT)
+            try:
+                proc.wait(timeout=INTERRUPT_GRACE_S)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+            raise
+        proc = subprocess.CompletedProcess(proc.args, proc.returncode, stdout)
         if check and proc.returncode != 0:
             raise DribbleError(f"results target {self.target.name}: `{cmd}` failed with exit code {proc.returncode}")
         return proc

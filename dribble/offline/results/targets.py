@@ -21,8 +21,8 @@ KINEMATIC_TRAIN_BALL_OUT = tuple("5" if a == "10" and KINEMATIC_TRAIN[i - 1] == 
                                  for i, a in enumerate(KINEMATIC_TRAIN)) + ("--episode-end", "ball-out")
 #: the shipped policy's combination only: the four combinations are compared in the kinematic model (a 2-core
 #: campaign cannot afford 16 pybullet runs of 4-5 min each beside everything else)
-PYBULLET_TRAIN = ("--model", "M1", "--reward", "R1", "--episodes", "50", "--runs", "4", "--sim", "pybullet", "--seed", str(TRAIN_SEED),
-                  "--eval-episodes", "5")
+PYBULLET_TRAIN = ("--model", "M1", "--reward", "R1", "--episodes", "50", "--runs", "4", "--sim", "pybullet",
+                  "--seed", str(TRAIN_SEED), "--eval-episodes", "5")
 VALIDATION = ("--scenes", "1,2,3", "--runs", "25", "--seed", str(VALIDATION_SEED_BLOCK))
 COMBOS = ("M1-R1", "M1-R2", "M2-R1", "M2-R2")
 

@@ -314,6 +314,9 @@ def controller_summary(runs: list[dict], walks: dict[int, dict], timeout_s: floa
         "t_walk_matched_s": mean_ci(_values(ok, "t_walk_matched_s")).as_dict(),
         "time_increased_pct": mean_ci(_values(ok, "time_increased_pct")).as_dict(),
         "time_increased_matched_pct": mean_ci(_values(ok, "time_increased_matched_pct")).as_dict(),
+        # per run, in the order of "seeds" (None: a failed run or walk), for comparisons across validations
+        "time_increased_per_run_pct": [r["time_increased_pct"] for r in rows],
+        "time_increased_matched_per_run_pct": [r["time_increased_matched_pct"] for r in rows],
         "faults_pct": mean_ci(_values(rows, "faults_pct")).as_dict(),
         "failures": sorted({r["reason"] for r in rows if not r["success"]}),
     }

@@ -290,3 +290,25 @@ def test_calibration_files_are_schema_checked(tmp_path):
     assert cal.calibration_of == "body7" and cal.ball.deceleration_m_s2 is None  # the configured ball's
     with pytest.raises(ConfigError, match="not a robot calibration"):
         read_calibration(ROOT / "calibration" / "sim" / "robot_like.yaml")
+
+
+def test_every_shipped_robot_calibration_and_study_overlay_loads():
+    """calibration/robots/*.yaml as --robot and calibration/experiments/*.yaml on top of the fitted robot load
+    with today's keys (an overlay naming a removed key is a ConfigError)."""
+    from calibration.files import is_calibration_file, read_calibration
+    from dribble.core.paths import CALIBRATION_DIR
+    from dribble.robot.configuration import load_settings
+    robots = sorted((CALIBRATION_DIR / "robots").glob("*.yaml"))
+    assert {"acceptance_gap", "fitted_acceptance_gap", "fitted_acceptance_gap_tuned"} <= {p.stem for p in robots}
+    for p in robots:
+        s = load_settings(robot=p.stem).settings           # every robot overlay loads; a calibration is the robot's
+        if is_calibration_file(p):
+            assert s.calibration == read_calibration(p)
+    experiments = sorted((CALIBRATION_DIR / "experiments").glob("*.yaml"))
+    assert experiments
+    for p in experiments:
+        s = load_settings(robot="fitted_acceptance_gap", extra=[str(p)]).settings
+        assert s.calibration == read_calibration(CALIBRATION_DIR / "robots" / "fitted_acceptance_gap.yaml")
+    off = load_settings(robot="fitted_acceptance_gap",
+                        extra=[str(CALIBRATION_DIR / "experiments" / "no_latency_lookahead.yaml")]).settings
+    assert off.compensation.enabled and not off.compensation.latency_lookahead

@@ -10,6 +10,7 @@ import json
 from pathlib import Path
 
 from dribble.offline.results import headline
+from dribble.offline.results.calibration_report import CONDITIONS, Study, StudyFiles, condition_options, report
 from dribble.offline.results.registry import Context, target
 
 TRAIN_SEED = 2014
@@ -211,3 +212,81 @@ def kick_test(ctx: Context) -> None:
 def paper_comparison(ctx: Context) -> None:
     from dribble.offline.results.paper import paper_comparison_markdown
     ctx.write("paper_comparison.md", paper_comparison_markdown(ctx.results))
+
+
+#: the calibration study (results/calibration.md): the known perturbations, the log seeds of the fit, the scene-1
+#: validation runs per condition in the held-out reporting block; tune-compensation runs its own defaults (grid,
+#: scenes, runs and seed block: dribble/cli/tune_compensation_cmd.py, calibration/fit/tune.py)
+CALIBRATION_STUDY = Study(robot="acceptance_gap", fitted="fitted_acceptance_gap", pair_seeds=(11, 12),
+                          spread_seeds=(11, 12, 13, 14, 15), runs=20, seed_block=VALIDATION_SEED_BLOCK)
+
+
+def make_calibration_study(ctx: Context, study) -> None:
+    """The steps of the `calibration` target for `study` (a smaller study in the tests): logs, fits,
+    tune-compensation, the three scene-1 validations, then results/calibration.md and .json."""
+    files = StudyFiles(ctx.work)
+    seeds = sorted(set(study.pair_seeds) | set(study.spread_seeds))
+    for s in seeds:
+        for who, profile in ((study.robot, study.robot_file), ("nominal", "sim")):
+            ctx.dribble("calibrate", "record", "--profile", profile, "--seed", s, "--out", files.log(who, s),
+                        "--keep-existing", "--json")
+
+    def fit(logs: list, baselines: list, out: Path, json_out: Path) -> None:
+        args = [a for p in logs for a in ("--log", p)] + [a for p in baselines for a in ("--baseline", p)]
+        proc = ctx.dribble("calibrate", *args, "-o", out, "--json")
+        json_out.write_text(proc.stdout, encoding="utf-8")
+
+    robot_logs = [files.log(study.robot, s) for s in study.pair_seeds]
+    fit(robot_logs, [files.log("nominal", s) for s in study.pair_seeds], files.calibration(study.fitted),
+        files.fit_pair)
+    fit(robot_logs, [], ctx.work / "fitted_vs_nominal_walk.yaml", files.fit_nominal_walk)
+    for s in study.spread_seeds:
+        fit([files.log(study.robot, s)], [files.log("nominal", s)], ctx.work / f"fitted_single-{s}.yaml",
+            files.fit_single(s))
+    proc = ctx.dribble("tune-compensation", "--calibration", files.calibration(study.fitted), "-o",
+                       files.calibration(study.tuned), "--out", files.tune_runs, *study.tune_options, "--json",
+                       *ctx.sweep_options())
+    files.tune.write_text(proc.stdout, encoding="utf-8")
+    for c in CONDITIONS:
+        proc = ctx.dribble("validate", "--scenes", "1", "--runs", study.runs, "--seed", study.seed_block,
+                           *condition_options(study, files, c), "--out", files.validation_runs(c), "--json",
+                           *ctx.sweep_options())
+        files.validation(c).write_text(proc.stdout, encoding="utf-8")
+    md, summary = report(study, files)
+    ctx.write("calibration.md", md)
+    ctx.write("calibration.json", json.dumps(summary, indent=1, allow_nan=False))
+
+
+@target("calibration", minutes=13, pybullet=True, outputs=("calibration.md", "calibration.json"),
+        doc=f"reality-gap calibration: the known perturbations of {CALIBRATION_STUDY.robot_file} recovered from "
+            "simulator logs of fit.yaml's excitation (a log pair with nominal baseline logs, against the measured "
+            "nominal walk, single pairs), the FLC gain adjustment tuned by tune-compensation (its default grid and "
+            f"seed block), then scene 1 nominal vs perturbed vs compensated, {CALIBRATION_STUDY.runs} runs each in "
+            f"seed block {CALIBRATION_STUDY.seed_block}, with CIs, Welch tests and the measured verdict; the fitted "
+            "files stay in the work folder (compared with the shipped calibration/robots/fitted_*.yaml)")
+def calibration(ctx: Context) -> None:
+    make_calibration_study(ctx, CALIBRATION_STUDY)
+
+
+@target("fitted_calibration", minutes=0.1, pybullet=True, outputs=("fitted_calibration.md",),
+        depends=("calibration",),
+        doc=f"the shipped robot calibrations calibration/robots/{CALIBRATION_STUDY.fitted}.yaml and "
+            f"{CALIBRATION_STUDY.tuned}.yaml (`--robot NAME`): the files the calibration target fitted and tuned "
+            "(provenance inside), copied from its work folder")
+def fitted_calibration(ctx: Context) -> None:
+    import shutil
+
+    from dribble.core.errors import DribbleError
+    from dribble.core.paths import CALIBRATION_DIR
+    study = CALIBRATION_STUDY
+    files = StudyFiles(ctx.work_root / "calibration")
+    lines = ["# The shipped fitted calibrations of the calibration study", ""]
+    for name in (study.fitted, study.tuned):
+        src, dest = files.calibration(name), CALIBRATION_DIR / "robots" / f"{name}.yaml"
+        if not src.is_file():
+            raise DribbleError(f"results target fitted_calibration: {src} is missing (made by the calibration "
+                               "target: dribble results --only calibration)")
+        shutil.copyfile(src, dest)
+        lines.append(f"- `calibration/robots/{name}.yaml` (`--robot {name}`): copied from `{src}`.")
+    lines += ["", "How they were fitted and tuned, and what they do: results/calibration.md.", ""]
+    ctx.write("fitted_calibration.md", "\n".join(lines))

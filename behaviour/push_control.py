@@ -9,6 +9,12 @@
 - while training, the learning agent (dribble.offline.training.agent_push), given to the cognition directly.
 
 A controller returns a `PushDecision`; `vx=None` means "keep the alignment controller's vx".
+
+Speed range pairing (issue 20): a policy of a model over the walk's range (M1-fast) is built with the walk's
+forward maximum (`motion.walking.max_speed_forward_mm_s`) and runs only with `behaviour.speed_range: walk` — with
+the paper's range the alignment would hold vy, vθ (and vx outside the zone) to the 2014 walk's limits under a
+300 mm/s push, a pairing the policy was not trained with; that is one ConfigError, never a silent switch of the
+range (the scenario `fast-walk` sets both). A paper-range policy runs with either range.
 """
 
 from __future__ import annotations
@@ -104,15 +110,28 @@ def resolve_policy_path(name: str) -> Path:
     return candidate
 
 
-def load_policy_controller(name: str, interpolation: str = "visited") -> PolicyPushController:
-    return PolicyPushController(InterpolatedPolicy.load(resolve_policy_path(name), interpolation))
+def load_policy_controller(name: str, interpolation: str = "visited",
+                           walk_forward_max_mm_s: float | None = None) -> PolicyPushController:
+    return PolicyPushController(InterpolatedPolicy.load(resolve_policy_path(name), interpolation,
+                                                        walk_forward_max_mm_s))
+
+
+def check_speed_range(model, speed_range: str, what: str) -> None:
+    """A model over the walk's range needs `behaviour.speed_range: walk` (module docstring)."""
+    if model.needs_walk_range and speed_range != "walk":
+        raise ConfigError(f"{what}: model {model.name} spans the walk's range (vx up to {model.spec.vx_max_mm_s:g} "
+                          f"mm/s) and needs behaviour.speed_range: walk, but the configuration has "
+                          f"'{speed_range}' (use --scenario fast-walk or set behaviour.speed_range: walk)")
 
 
 # -- factories of the composition root (dribble/robot/stack.py: PUSHING), each from the whole Settings ------------
 
 def create_policy_push(settings) -> PolicyPushController:
     d: DribblingSettings = settings.dribbling
-    return load_policy_controller(d.policy, d.policy_interpolation)
+    controller = load_policy_controller(d.policy, d.policy_interpolation,
+                                        settings.motion.walking.max_speed_forward_mm_s)
+    check_speed_range(controller.policy.model, settings.behaviour.speed_range, f"dribbling.policy {d.policy}")
+    return controller
 
 
 def create_constant_push(settings) -> ConstantPushController:

@@ -14,7 +14,10 @@ Two readings of "the greedy action" (`dribbling.policy_interpolation`):
   untried action's 0 would otherwise beat every learned value.
 
 Beyond the outermost states used the speed is held.
-Files hold the Q-table, the model name and a JSON metadata string; loaded with allow_pickle=False.
+Files hold the Q-table, the model name and a JSON metadata string; loaded with allow_pickle=False. A policy of a
+model over the walk's range (M1-fast, `vx_range: walk`) is built with the walk's forward maximum of the loading
+configuration; its metadata `actions_mm_s` (the action speeds it was trained with) must match the ones that
+maximum gives, else the walk's maximum changed since training and the table would mean other speeds.
 """
 
 from __future__ import annotations
@@ -78,7 +81,10 @@ class InterpolatedPolicy:
         np.savez(path, Q=self.Q, model=np.array(self.model.name), metadata=np.array(json.dumps(meta)))
 
     @classmethod
-    def load(cls, path: Path, interpolation: str = "visited") -> "InterpolatedPolicy":
+    def load(cls, path: Path, interpolation: str = "visited",
+             walk_forward_max_mm_s: float | None = None) -> "InterpolatedPolicy":
+        """The policy of file `path`; `walk_forward_max_mm_s` (motion.walking.max_speed_forward_mm_s) builds a
+        model over the walk's range."""
         try:
             with zipfile.ZipFile(path) as z:  # an .npz: refuse members that would decompress beyond the bound
                 big = [i.filename for i in z.infolist() if i.file_size > MAX_POLICY_MEMBER_BYTES]
@@ -102,4 +108,16 @@ class InterpolatedPolicy:
                               f"(this version reads format {POLICY_FORMAT})")
         if not np.all(np.isfinite(Q)):
             raise ConfigError(f"{path}: Q-table holds non-finite values")
-        return cls(DiscreteModel.named(name, load_mdp()), Q, meta, interpolation)
+        try:
+            model = DiscreteModel.named(name, load_mdp(), walk_forward_max_mm_s)
+        except ConfigError as exc:
+            raise ConfigError(f"{path}: {exc}") from None
+        trained = meta.get("actions_mm_s")
+        numbers = isinstance(trained, list) and all(
+            isinstance(a, (int, float)) and not isinstance(a, bool) for a in trained)
+        if trained is not None and (not numbers or len(trained) != model.n_actions
+                                    or not np.allclose(np.asarray(trained, dtype=float), model.spec.actions)):
+            raise ConfigError(f"{path}: trained with the actions {trained!r:.80} (mm/s), but model {name} on this "
+                              f"configuration's range has {list(model.spec.actions)} (motion.walking."
+                              f"max_speed_forward_mm_s changed since training?)")
+        return cls(model, Q, meta, interpolation)

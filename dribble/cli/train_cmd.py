@@ -25,7 +25,10 @@ def register(sub) -> None:
                                    "cluster); each finished run is saved at once (interrupt and call again "
                                    "to resume). Writes per-episode CSV, Q-tables (.npz), learning curves with 95%% "
                                    "confidence intervals and a results file.")
-    p.add_argument("--model", choices=("M1", "M2"), default="M1")
+    from behaviour.rl.models import model_names
+    p.add_argument("--model", choices=model_names(), default="M1",
+                   help="MDP model of behaviour/rl/mdp.yaml (default M1); the *-fast ones span the walk's range "
+                        "and need behaviour.speed_range: walk (--scenario fast-walk)")
     p.add_argument("--reward", choices=("R1", "R2"), default="R1")
     p.add_argument("--all", action="store_true", help="all four model/reward combinations, one figure")
     p.add_argument("--episodes", type=int, default=100, help="episodes per run (default 100)")
@@ -51,7 +54,14 @@ def register(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from dribble.offline.training.report import write_report
-    from dribble.offline.training.runner import COMBOS, MAX_EPISODES, TrainSpec, baselines_for, train
+    from dribble.offline.training.runner import (
+        COMBOS,
+        MAX_EPISODES,
+        TrainSpec,
+        baselines_for,
+        check_model_range,
+        train,
+    )
     from dribble.offline.training.sarsa import load_training_setup
     from dribble.robot.configuration import load_settings
     if args.episodes < 1 or args.runs < 1:
@@ -60,8 +70,10 @@ def run(args: argparse.Namespace) -> int:
         raise DribbleError(f"--episodes must be at most {MAX_EPISODES} (the evaluation seeds start there)")
     if args.eval_episodes is not None and args.eval_episodes < 0:
         raise DribbleError("--eval-episodes must be >= 0")
-    load_settings(args.robot, args.location, args.scenario, args.config)  # fail early on bad configuration
+    settings = load_settings(args.robot, args.location, args.scenario, args.config).settings  # fail early
     combos = COMBOS if args.all else ((args.model, args.reward),)
+    for m, _ in combos:
+        check_model_range(m, settings)
     specs = [TrainSpec(model=m, reward=r, episodes=args.episodes, runs=args.runs, sim=args.sim, seed=args.seed,
                        out=str(args.out), timeout_s=args.timeout_s, robot=args.robot, location=args.location,
                        scenario=args.scenario, config=tuple(args.config), eval_episodes=args.eval_episodes,

@@ -15,11 +15,21 @@ Per step:
 Percepts are derived from the true state with relative noise `perception_noise_fraction·noise_level`.
 
 The model is a point robot: it serves tuning (Eq. 2) and 1-D/2-D ball-pushing RL, not balance or foot contact.
+
+Speed range (issue 20): kinematic.yaml's speed limits are the paper's 2014 walk (100 mm/s, 40 mm/s, 40 deg/s);
+`for_speed_range` replaces them by the walk's configured maxima when the behaviour runs over the walk's range, so a
+model spanning 20 .. 300 mm/s (M1-fast) is not clipped at 100. The rate limits (Δv per step) stay the authors'.
+The contact law is the authors' and was fitted to a 2014 walk at ≤ 100 mm/s: the kick grows with |v_r|² (1010 mm/s
+ball speed at 100 mm/s, 9000 mm/s at 300 mm/s), whereas the pybullet kick test (results/ball_contact.md) measures a
+ball speed about 3.3 times the walking speed (367 mm/s at 100, 827 mm/s at 254) — above ≈ 60 mm/s this model
+over-kicks, increasingly with speed, so fast pushing is penalised (the ball runs away: faults) more than in the
+simulator. It is kept as the authors' model; results/fast_pushing.md reports what that means for M1-fast.
 Reuse: `reset(scene, seed)`, `step(vx, vy, vtheta) -> KinematicState`, `percepts(t_ns)`, `ball_in_robot_frame()`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import deque
 from dataclasses import dataclass
@@ -60,6 +70,16 @@ class KinematicParams:
 
 def load_kinematic_params(path: str | Path = DEFAULT_PARAMS_FILE) -> KinematicParams:
     return load_file(KinematicParams, path, role="kinematic model parameters")
+
+
+def for_speed_range(params: KinematicParams, settings) -> KinematicParams:
+    """The parameters with the speed limits of `behaviour.speed_range`: 'walk' takes the walk's forward, sideways
+    and turn maxima (`motion.walking.max_speed_*`, one definition), 'paper' keeps kinematic.yaml's."""
+    if settings.behaviour.speed_range != "walk":
+        return params
+    w = settings.motion.walking
+    return dataclasses.replace(params, vx_max_mm_s=w.max_speed_forward_mm_s, vy_max_mm_s=w.max_speed_side_mm_s,
+                               vtheta_max_deg_s=w.max_speed_turn_deg_s)
 
 
 @dataclass(frozen=True, slots=True)

@@ -7,6 +7,10 @@ folders record it like any other setting; the composition root builds it, dribbl
     constant:VX       a constant speed VX mm/s (a baseline)
     linear            Eq. (1)'s vx = Kρ·ρ with the fixed linear gain (the FLC's linear counterpart)
     flc               the alignment controller's own vx (no pushing controller)
+
+Any of them with the suffix `@walk` runs over the walk's speed range (`behaviour.speed_range: walk`, the
+alignment's limits from the walk's maxima) while the others keep the configured range, so one sweep compares the
+paper's range with the walk's on the same seeds and starts (e.g. `policy:m1fast_r1.npz@walk,policy,constant:100`).
 """
 
 from __future__ import annotations
@@ -27,24 +31,29 @@ class PushingChoice:
     kind: str
     policy: Optional[str] = None      # policy file (kind policy; None: the configured one)
     vx_mm_s: Optional[float] = None   # kind constant
+    speed_range: Optional[str] = None  # "walk": behaviour.speed_range walk for this controller; None: as configured
 
     @property
     def label(self) -> str:
-        """A short name for folders and tables: policy, policy-m1_r1, constant-100, linear, flc."""
+        """A short name for folders and tables: policy, policy-m1_r1, constant-100, linear, flc (+ "-walk")."""
         if self.kind == "policy":
-            return "policy" if self.policy is None else f"policy-{Path(self.policy).stem}"
-        if self.kind == "constant":
-            return f"constant-{self.vx_mm_s:g}"
-        return self.kind
+            base = "policy" if self.policy is None else f"policy-{Path(self.policy).stem}"
+        elif self.kind == "constant":
+            base = f"constant-{self.vx_mm_s:g}"
+        else:
+            base = self.kind
+        return base if self.speed_range is None else f"{base}-{self.speed_range}"
 
     @property
     def spec(self) -> str:
         """The option text that gives this choice back."""
         if self.kind == "policy":
-            return "policy" if self.policy is None else f"policy:{self.policy}"
-        if self.kind == "constant":
-            return f"constant:{self.vx_mm_s:g}"
-        return self.kind
+            base = "policy" if self.policy is None else f"policy:{self.policy}"
+        elif self.kind == "constant":
+            base = f"constant:{self.vx_mm_s:g}"
+        else:
+            base = self.kind
+        return base if self.speed_range is None else f"{base}@{self.speed_range}"
 
     @property
     def is_baseline(self) -> bool:
@@ -57,11 +66,21 @@ class PushingChoice:
             d = dataclasses.replace(d, policy=self.policy)
         if self.vx_mm_s is not None:
             d = dataclasses.replace(d, constant_vx_mm_s=self.vx_mm_s)
-        return dataclasses.replace(settings, dribbling=d)
+        settings = dataclasses.replace(settings, dribbling=d)
+        if self.speed_range is not None and settings.behaviour.speed_range != self.speed_range:
+            from dribble.robot.configuration import with_speed_range
+            settings = with_speed_range(dataclasses.replace(settings, behaviour=dataclasses.replace(
+                settings.behaviour, speed_range=self.speed_range)))
+        return settings
 
 
 def parse_pushing(text: str) -> PushingChoice:
     """One `--pushing` value; bad text is one DribbleError naming what was expected."""
+    body, at, suffix = text.strip().partition("@")
+    if at:
+        if suffix != "walk":
+            raise DribbleError(f"--pushing {text!r}: the only range suffix is @walk (behaviour.speed_range: walk)")
+        return dataclasses.replace(parse_pushing(body), speed_range="walk")
     kind, sep, arg = text.strip().partition(":")
     if kind not in KINDS:
         raise DribbleError(f"--pushing {text!r}: expected policy[:FILE], constant:VX, linear or flc")

@@ -25,7 +25,7 @@ import numpy as np
 from gymnasium import spaces
 
 from behaviour.dribbling_cognition import DribblingCognition
-from behaviour.push_control import PushDecision
+from behaviour.push_control import PushDecision, check_speed_range
 from behaviour.rl.models import DiscreteModel, Observation, load_mdp
 from dribble.core.errors import DribbleError
 from dribble.offline.scenes.definitions import NO_JITTER, jittered, load_scenes
@@ -53,8 +53,8 @@ class _ExternalPush:
 
 class _KinematicWorld:
     def __init__(self, settings, cognition: DribblingCognition):
-        from dribble.offline.kinematic_model import KinematicSim, load_kinematic_params
-        self.sim = KinematicSim(load_kinematic_params())
+        from dribble.offline.kinematic_model import KinematicSim, for_speed_range, load_kinematic_params
+        self.sim = KinematicSim(for_speed_range(load_kinematic_params(), settings))
         self.cognition = cognition
         self.steps_per_period = max(1, int(round(load_training_setup().agent_period_ms * 1e-3 / self.sim.p.step_s)))
 
@@ -147,12 +147,13 @@ class BallPushingEnv(gym.Env):
             raise DribbleError(f"unknown reward '{reward}' (known: {', '.join(mdp.rewards)})")
         if observation not in ("discrete", "continuous"):
             raise DribbleError(f"observation must be 'discrete' or 'continuous', not {observation!r}")
-        self.model = DiscreteModel.named(model, mdp)
+        settings = settings or load_settings().settings
+        self.model = DiscreteModel.named(model, mdp, settings.motion.walking.max_speed_forward_mm_s)
+        check_speed_range(self.model, settings.behaviour.speed_range, f"BallPushingEnv(model={model!r})")
         self.reward_spec = mdp.rewards[reward]
         self.observation_mode = observation
         scenes = load_scenes()
         self.scene = scenes.scene(scene)
-        settings = settings or load_settings().settings
         settings = dataclasses.replace(settings, dribbling=dataclasses.replace(settings.dribbling, mode="push_only"))
         setup = load_training_setup()
         self.task = PushingTask.on(settings, scenes, timeout_s or self.scene.timeout_s, setup.episode.end_on_ball_out)

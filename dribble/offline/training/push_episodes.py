@@ -41,10 +41,10 @@ def make_controller(agent, model: DiscreteModel, reward_spec: RewardSpec, task: 
 
 class KinematicRunner:
     def __init__(self, settings, controller: AgentPushController, task: PushingTask):
-        from dribble.offline.kinematic_model import KinematicSim, load_kinematic_params
+        from dribble.offline.kinematic_model import KinematicSim, for_speed_range, load_kinematic_params
         s = training_settings(settings)
         self.task = task
-        self.sim = KinematicSim(load_kinematic_params())
+        self.sim = KinematicSim(for_speed_range(load_kinematic_params(), settings))
         self.cognition = build_cognition(s, provider="dribbling", push=controller)
 
     def run(self, controller, scene, seed, epsilon, learning=True) -> EpisodeIndices:

@@ -98,15 +98,27 @@ def _block(runs: list[dict], part: Optional[str], sl: slice) -> dict:
     return out
 
 
-def policy_shape(Q: np.ndarray, model_name: str, interpolation: str = "visited") -> Optional[dict]:
-    """Greedy vx per visited ρ-state and the minimum speed with its ρ (M1 only)."""
+def policy_model(model_name: str, meta: dict):
+    """The model of a run's Q-table on the range it was trained on (a fast model: the walk maximum its metadata
+    records), or None for a model without an interpolated policy (not rho-only with vx actions: M2)."""
     from behaviour.rl.models import DiscreteModel
-    from behaviour.rl.policy import InterpolatedPolicy
-    if model_name != "M1":
+    model = DiscreteModel.named(model_name, walk_forward_max_mm_s=meta.get("vx_max_mm_s"))
+    s = model.spec
+    if s.action_kind != "vx" or [f.name for f in s.features] != ["rho"]:
         return None
+    return model
+
+
+def policy_shape(Q: np.ndarray, model_name: str, interpolation: str = "visited",
+                 meta: Optional[dict] = None) -> Optional[dict]:
+    """Greedy vx per visited ρ-state and the minimum speed with its ρ (the rho-only models M1, M1-fast)."""
+    from behaviour.rl.policy import InterpolatedPolicy
     from dribble.core.errors import ConfigError
+    model = policy_model(model_name, meta or {})
+    if model is None:
+        return None
     try:
-        p = InterpolatedPolicy(DiscreteModel.named(model_name), Q, interpolation=interpolation)
+        p = InterpolatedPolicy(model, Q, interpolation=interpolation)
     except ConfigError:   # a Q-table never updated has no policy
         return None
     i = int(np.argmin(p.vx_greedy))
@@ -172,14 +184,14 @@ def summarise(out: Path, combos: list[str]) -> dict:
                 entry["vs_best_constant"]["eval_success"] = fisher(ls["successes"], ls["episodes"], bs["successes"],
                                                                    bs["episodes"]).as_dict()
         tables = q_tables(out, combo)
-        shapes = [policy_shape(Q, m) for m, Q, _ in tables]
+        shapes = [policy_shape(Q, m, meta=meta) for m, Q, meta in tables]
         shapes = [s for s in shapes if s is not None]
         if shapes:
             entry["policy"] = {"per_run": shapes,
                                "min_vx_mm_s": mean_ci([s["min_vx_mm_s"] for s in shapes]).as_dict(),
                                "rho_at_min_mm": mean_ci([s["rho_at_min_mm"] for s in shapes]).as_dict()}
             mq = mean_q_table(out, combo)
-            entry["policy"]["mean_q"] = policy_shape(mq[1], mq[0]) if mq is not None else None
+            entry["policy"]["mean_q"] = policy_shape(mq[1], mq[0], meta=mq[2]) if mq is not None else None
         summary["combos"][combo] = entry
     return summary
 
@@ -243,18 +255,18 @@ def plot_learning_curves(out: Path, combos: list[str], path: Path, summary: Opti
 
 
 def plot_policy(out: Path, combo: str, path: Path) -> bool:
-    """vx against ρ of the mean Q-table's interpolated greedy policy (M1 only), both interpolation modes."""
+    """vx against ρ of the mean Q-table's interpolated greedy policy (M1, M1-fast), both interpolation modes."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from behaviour.rl.models import DiscreteModel
     from behaviour.rl.policy import InterpolatedPolicy
     found = mean_q_table(out, combo)
-    if found is None or found[0] != "M1":
+    model = policy_model(found[0], found[2]) if found is not None else None
+    if model is None:
         return False
-    policy = InterpolatedPolicy(DiscreteModel.named("M1"), found[1])
-    plain = InterpolatedPolicy(DiscreteModel.named("M1"), found[1], interpolation="argmax")
+    policy = InterpolatedPolicy(model, found[1])
+    plain = InterpolatedPolicy(model, found[1], interpolation="argmax")
     rho = np.linspace(0.0, 600.0, 601)
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.plot(rho, [policy.vx(r) for r in rho], label="visited states, tried actions (shipped)")

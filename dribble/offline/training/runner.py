@@ -128,6 +128,20 @@ def load_run_settings(spec):
     return load_settings(spec.robot, spec.location, spec.scenario, spec.config).settings
 
 
+def training_model(name: str, settings, mdp=None):
+    """Model `name` on the range of `settings` (the walk's forward maximum for a fast model), checked against
+    `behaviour.speed_range` (behaviour/push_control.py: a fast model needs the walk's range)."""
+    from behaviour.push_control import check_speed_range
+    from behaviour.rl.models import DiscreteModel
+    model = DiscreteModel.named(name, mdp, settings.motion.walking.max_speed_forward_mm_s)
+    check_speed_range(model, settings.behaviour.speed_range, f"dribble train --model {name}")
+    return model
+
+
+def check_model_range(name: str, settings) -> None:
+    training_model(name, settings)
+
+
 class _Episodes:
     """The settings, scene, task, setup and runner of one run (learning or baseline)."""
 
@@ -209,12 +223,13 @@ def _timing(t0: float, train_walls: list[float], eval_walls: list[float], train_
 def play_train_run(spec: TrainSpec, k: int, settings=None) -> dict[str, str | bytes]:
     """One independent run: N episodes of SARSA(λ), then the greedy evaluation on its held-out seeds. Returns the
     run folder's files (the caller writes them: `write_run`)."""
-    from behaviour.rl.models import DiscreteModel, load_mdp
+    from behaviour.rl.models import load_mdp
     from dribble.offline.training.push_episodes import make_controller
     from dribble.offline.training.sarsa import SarsaLambda, epsilon_schedule
 
     mdp = load_mdp()
-    model = DiscreteModel.named(spec.model, mdp)
+    settings = load_run_settings(spec) if settings is None else settings
+    model = training_model(spec.model, settings, mdp)
     if spec.reward not in mdp.rewards:
         raise DribbleError(f"unknown reward '{spec.reward}' (known: {', '.join(mdp.rewards)})")
     holder: dict = {}
@@ -248,7 +263,9 @@ def play_train_run(spec: TrainSpec, k: int, settings=None) -> dict[str, str | by
     q = _npz_bytes(Q=agent.Q, model=np.array(spec.model),
                    metadata=np.array(json.dumps({"format": 1, "reward": spec.reward, "sim": spec.sim,
                                                  "agent_seed": run_seed(spec.seed, k), "episodes": spec.episodes,
-                                                 "q0": params.q0})))
+                                                 "q0": params.q0, "vx_range": model.spec.vx_range,
+                                                 "vx_max_mm_s": model.spec.vx_max_mm_s,
+                                                 "actions_mm_s": list(model.spec.actions)})))
     return {"episodes.csv": _csv_text(rows), "eval.csv": _csv_text(evals), "q_table.npz": q,
             "timing.json": _timing(t0, walls, eval_walls, "episodes"), "meta.json": json.dumps(meta, indent=1)}
 
@@ -400,8 +417,9 @@ def q_tables(out: Path, combo: str) -> list[tuple[str, np.ndarray, dict]]:
     return tables
 
 
-def mean_q_table(out: Path, combo: str) -> Optional[tuple[str, np.ndarray]]:
+def mean_q_table(out: Path, combo: str) -> Optional[tuple[str, np.ndarray, dict]]:
+    """(model, mean Q over the runs, the first run's metadata) of a combo, None without complete runs."""
     tables = q_tables(out, combo)
     if not tables:
         return None
-    return tables[0][0], np.mean([q for _, q, _ in tables], axis=0)
+    return tables[0][0], np.mean([q for _, q, _ in tables], axis=0), tables[0][2]

@@ -46,6 +46,9 @@ def register(sub) -> None:
     p.add_argument("--no-baselines", action="store_true",
                    help="skip the constant-speed baselines (training.yaml baselines) on the same seeds")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    p.add_argument("--export-policy", type=Path, metavar="FILE",
+                   help="write the best run's Q-table as a pushing policy file (rho-only vx models: M1, M1-fast; "
+                        "selection and provenance: dribble/offline/training/export.py); needs one --model")
     add_config_arguments(p)
     add_executor_arguments(p, os.cpu_count() or 1)
     add_json_argument(p)
@@ -71,6 +74,14 @@ def run(args: argparse.Namespace) -> int:
     if args.eval_episodes is not None and args.eval_episodes < 0:
         raise DribbleError("--eval-episodes must be >= 0")
     settings = load_settings(args.robot, args.location, args.scenario, args.config).settings  # fail early
+    if args.export_policy is not None and args.all:
+        raise DribbleError("--export-policy exports one model's policy: give --model, not --all")
+    if args.export_policy is not None:
+        from behaviour.rl.models import load_mdp
+        spec = load_mdp().models[args.model]
+        if spec.action_kind != "vx" or [f.name for f in spec.features] != ["rho"]:
+            raise DribbleError(f"--export-policy: model {args.model} has no interpolated policy (the robot's policy "
+                               f"needs a rho-only state and vx actions: M1, M1-fast)")
     combos = COMBOS if args.all else ((args.model, args.reward),)
     for m, _ in combos:
         check_model_range(m, settings)
@@ -91,8 +102,16 @@ def run(args: argparse.Namespace) -> int:
         return 130
     command = result_command(sys.argv[1:])
     summary = write_report(args.out, [s.combo for s in specs], command)
+    exported = None
+    if args.export_policy is not None:
+        from dribble.offline.training.export import export_policy
+        sim = {"kinematic": "kinematic model (dribble/offline/kinematic_model.py) with the full dribbling cognition",
+               "pybullet": "pybullet (full stack: walking engine, loop, dribbling cognition)"}[args.sim]
+        exported = export_policy(args.out, specs[0].combo, args.export_policy, command, sim)
     if args.json:
-        print_json({"out": str(args.out), "runs_trained_now": len(done), "summary": summary})
+        print_json({"out": str(args.out), "runs_trained_now": len(done), "summary": summary,
+                    "exported_policy": None if exported is None else {"file": str(args.export_policy),
+                                                                      "metadata": exported}})
     else:
         for combo, e in summary["combos"].items():
             conv = e["convergence"]["mean_curve_episode"]
@@ -103,4 +122,6 @@ def run(args: argparse.Namespace) -> int:
         if summary.get("best_constant"):
             print(f"best constant speed: {summary['best_constant']}")
         print(f"results: {args.out / 'results.md'}")
+        if exported is not None:
+            print(f"policy: {args.export_policy} (run {exported['selected_run']} of {specs[0].combo})")
     return 0

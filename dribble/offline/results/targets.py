@@ -170,3 +170,58 @@ def sim_walk_trials_fine_physics(ctx: Context) -> None:
 def paper_comparison(ctx: Context) -> None:
     from dribble.offline.results.paper import paper_comparison_markdown
     ctx.write("paper_comparison.md", paper_comparison_markdown(ctx.results))
+
+
+FAST_TRAIN = ("--reward", "R1", "--episodes", "300", "--runs", "5", "--sim", "kinematic", "--seed", str(TRAIN_SEED))
+FAST_VALIDATION = ("--scenes", "1,2,3", "--runs", "20", "--seed", str(VALIDATION_SEED_BLOCK), "--profile", "sim")
+
+
+@target("fast_pushing", minutes=25, pybullet=True, outputs=("fast_pushing.md", "fast_pushing.json"),
+        doc="issue 20: M1-fast (20 mm/s .. the walk's forward maximum, walk range) against M1 (20-100 mm/s) trained "
+            "on the same seeds in the kinematic model (5 runs x 300 episodes), then the shipped fast policy, the "
+            "paper-range policy, constant 100 and constant at the walk maximum validated in pybullet (scenes 1-3, "
+            "20 runs, seed block 1); verdict and the speed_range default (the shipped m1fast_r1.npz is exported by "
+            "`dribble train --export-policy`, not overwritten here)")
+def fast_pushing(ctx: Context) -> None:
+    import os
+    import time
+
+    import numpy as np
+
+    from dribble.core.paths import PROJECT_ROOT
+    from dribble.offline.results import fast_pushing as fp
+    from dribble.offline.validation import load_runs
+    from dribble.robot.configuration import load_settings
+    vmax = load_settings().settings.motion.walking.max_speed_forward_mm_s
+    load0 = os.getloadavg()
+    t0 = time.perf_counter()
+    fast, paper = ctx.work / "train_fast", ctx.work / "train_paper"
+    exported = ctx.work / "m1fast_r1.npz"
+    ctx.dribble("train", "--model", "M1-fast", "--scenario", "fast-walk", *FAST_TRAIN, "--no-baselines",
+                "--export-policy", exported, "--out", fast, *ctx.sweep_options())
+    ctx.dribble("train", "--model", "M1", *FAST_TRAIN, "--out", paper, *ctx.sweep_options())
+    t1 = time.perf_counter()
+    out = ctx.work / "validate"
+    ctx.dribble("validate", *FAST_VALIDATION, "--pushing", ",".join(fp.controllers(vmax)), "--out", out,
+                *ctx.sweep_options())
+    t2 = time.perf_counter()
+    shipped = PROJECT_ROOT / "behaviour" / "rl" / "policies" / "m1fast_r1.npz"
+    with np.load(shipped, allow_pickle=False) as f:
+        shipped_q, shipped_meta = np.asarray(f["Q"]), json.loads(str(f["metadata"]))
+    with np.load(exported, allow_pickle=False) as f:
+        reproduced = bool(np.array_equal(np.asarray(f["Q"]), shipped_q))
+    from behaviour.push_control import load_policy_controller
+    greedy = load_policy_controller(str(shipped), walk_forward_max_mm_s=vmax).policy
+    shipped_greedy = [(float(r), float(v)) for r, v in zip(greedy.rho_centres, greedy.vx_greedy)]
+    validation = json.loads((out / "summary.json").read_text())
+    seeds = [validation["seed_block"] * 1000 + i for i in range(int(FAST_VALIDATION[3]))]
+    runs = {scene: {lab: load_runs(out, lab, scene, seeds) for lab in entry["controllers"]}
+            for scene, entry in validation["scenes"].items()}
+    load = fp.machine(os.cpu_count() or 1, load0, os.getloadavg(), ctx.workers)
+    md = fp.markdown(vmax=vmax, train_fast=json.loads((fast / "summary.json").read_text()),
+                     train_paper=json.loads((paper / "summary.json").read_text()), validation=validation, runs=runs,
+                     commands={"train": ctx.commands[:2], "validate": ctx.commands[2]}, shipped_policy=shipped_meta,
+                     shipped_greedy=shipped_greedy, reproduced=reproduced,
+                     minutes={"train": (t1 - t0) / 60, "validate": (t2 - t1) / 60}, load=load)
+    ctx.write("fast_pushing.md", md)
+    ctx.write("fast_pushing.json", json.dumps(fp.as_json(vmax, validation, runs), indent=1, allow_nan=False))

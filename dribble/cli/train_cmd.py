@@ -25,7 +25,10 @@ def register(sub) -> None:
                                    "cluster); each finished run is saved at once (interrupt and call again "
                                    "to resume). Writes per-episode CSV, Q-tables (.npz), learning curves with 95%% "
                                    "confidence intervals and a results file.")
-    p.add_argument("--model", choices=("M1", "M2"), default="M1")
+    from behaviour.rl.models import model_names
+    p.add_argument("--model", choices=model_names(), default="M1",
+                   help="MDP model of behaviour/rl/mdp.yaml (default M1); the *-fast ones span the walk's range "
+                        "and need behaviour.speed_range: walk (--scenario fast-walk)")
     p.add_argument("--reward", choices=("R1", "R2"), default="R1")
     p.add_argument("--all", action="store_true", help="all four model/reward combinations, one figure")
     p.add_argument("--episodes", type=int, default=100, help="episodes per run (default 100)")
@@ -43,6 +46,9 @@ def register(sub) -> None:
     p.add_argument("--no-baselines", action="store_true",
                    help="skip the constant-speed baselines (training.yaml baselines) on the same seeds")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    p.add_argument("--export-policy", type=Path, metavar="FILE",
+                   help="write the best run's Q-table as a pushing policy file (rho-only vx models: M1, M1-fast; "
+                        "selection and provenance: dribble/offline/training/export.py); needs one --model")
     add_config_arguments(p)
     add_executor_arguments(p, os.cpu_count() or 1)
     add_json_argument(p)
@@ -51,7 +57,14 @@ def register(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from dribble.offline.training.report import write_report
-    from dribble.offline.training.runner import COMBOS, MAX_EPISODES, TrainSpec, baselines_for, train
+    from dribble.offline.training.runner import (
+        COMBOS,
+        MAX_EPISODES,
+        TrainSpec,
+        baselines_for,
+        check_model_range,
+        train,
+    )
     from dribble.offline.training.sarsa import load_training_setup
     from dribble.robot.configuration import load_settings
     if args.episodes < 1 or args.runs < 1:
@@ -60,8 +73,18 @@ def run(args: argparse.Namespace) -> int:
         raise DribbleError(f"--episodes must be at most {MAX_EPISODES} (the evaluation seeds start there)")
     if args.eval_episodes is not None and args.eval_episodes < 0:
         raise DribbleError("--eval-episodes must be >= 0")
-    load_settings(args.robot, args.location, args.scenario, args.config)  # fail early on bad configuration
+    settings = load_settings(args.robot, args.location, args.scenario, args.config).settings  # fail early
+    if args.export_policy is not None and args.all:
+        raise DribbleError("--export-policy exports one model's policy: give --model, not --all")
+    if args.export_policy is not None:
+        from behaviour.rl.models import load_mdp
+        spec = load_mdp().models[args.model]
+        if spec.action_kind != "vx" or [f.name for f in spec.features] != ["rho"]:
+            raise DribbleError(f"--export-policy: model {args.model} has no interpolated policy (the robot's policy "
+                               f"needs a rho-only state and vx actions: M1, M1-fast)")
     combos = COMBOS if args.all else ((args.model, args.reward),)
+    for m, _ in combos:
+        check_model_range(m, settings)
     specs = [TrainSpec(model=m, reward=r, episodes=args.episodes, runs=args.runs, sim=args.sim, seed=args.seed,
                        out=str(args.out), timeout_s=args.timeout_s, robot=args.robot, location=args.location,
                        scenario=args.scenario, config=tuple(args.config), eval_episodes=args.eval_episodes,
@@ -79,8 +102,16 @@ def run(args: argparse.Namespace) -> int:
         return 130
     command = result_command(sys.argv[1:])
     summary = write_report(args.out, [s.combo for s in specs], command)
+    exported = None
+    if args.export_policy is not None:
+        from dribble.offline.training.export import export_policy
+        sim = {"kinematic": "kinematic model (dribble/offline/kinematic_model.py) with the full dribbling cognition",
+               "pybullet": "pybullet (full stack: walking engine, loop, dribbling cognition)"}[args.sim]
+        exported = export_policy(args.out, specs[0].combo, args.export_policy, command, sim)
     if args.json:
-        print_json({"out": str(args.out), "runs_trained_now": len(done), "summary": summary})
+        print_json({"out": str(args.out), "runs_trained_now": len(done), "summary": summary,
+                    "exported_policy": None if exported is None else {"file": str(args.export_policy),
+                                                                      "metadata": exported}})
     else:
         for combo, e in summary["combos"].items():
             conv = e["convergence"]["mean_curve_episode"]
@@ -91,4 +122,6 @@ def run(args: argparse.Namespace) -> int:
         if summary.get("best_constant"):
             print(f"best constant speed: {summary['best_constant']}")
         print(f"results: {args.out / 'results.md'}")
+        if exported is not None:
+            print(f"policy: {args.export_policy} (run {exported['selected_run']} of {specs[0].combo})")
     return 0

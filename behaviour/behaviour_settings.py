@@ -98,7 +98,8 @@ class BehaviourSettings:
     speed_range: Literal["paper", "walk"] = param(
         doc="the alignment's speed maxima: 'paper' = the `limits` block (the paper's 2014 walk); 'walk' = the walk's "
             "configured maxima (motion.walking.max_speed_forward/side/turn) replace vx_max, vy_max and vtheta_max "
-            "when the settings are loaded (dribble/robot/configuration.py)")
+            "when the settings are loaded (dribble/robot/configuration.py); a policy of a model over the walk's "
+            "range (M1-fast) needs 'walk' (behaviour/push_control.py)")
     limits: WalkLimits
     linear: LinearGains
     foot_selector: FootSelectorSettings

@@ -254,7 +254,9 @@ behaviour:                   # the dribbling behaviour (behaviour/behaviour_sett
   flc_parameters: tuned.yaml # in behaviour/flc/ (written by `dribble tune-flc`); none = untuned rule-base values
   aim_depth_mm: 500.0        # aim point this far behind the goal centre: at the line the direction stays defined
   speed_range: paper         # paper: the limits below (the paper's 2014 walk); walk: the walk's maxima
-                             # (motion.walking.max_speed_forward/side/turn) replace vx_max, vy_max, vtheta_max
+                             # (motion.walking.max_speed_forward/side/turn) replace vx_max, vy_max, vtheta_max.
+                             # A policy of a fast model (M1-fast) needs walk (ConfigError otherwise; scenario
+                             # fast-walk). Kept paper by results/fast_pushing.md (section 5)
   limits:                    # controller output saturation (paper-reconstruction.md §2 [MED])
     vx_min_mm_s: 0.0         # V_offset (RECON)
     vx_max_mm_s: 100.0

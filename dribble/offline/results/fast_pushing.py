@@ -36,6 +36,13 @@ def machine(cores: int, load_start: tuple, load_end: tuple, workers: int) -> str
                                              "not this target's alone" if shared else ""))
 
 
+def run_minutes(folders: list, pattern: str) -> float:
+    """Sum of the `wall_s` of every timing file under `folders` matching `pattern` (minutes)."""
+    import json
+    from pathlib import Path
+    return sum(json.loads(p.read_text())["wall_s"] for f in folders for p in Path(f).rglob(pattern)) / 60.0
+
+
 def controllers(vmax: float) -> tuple[str, ...]:
     return tuple(c.format(vmax=f"{vmax:g}") for c in CONTROLLERS)
 
@@ -118,7 +125,9 @@ def markdown(*, vmax: float, train_fast: dict, train_paper: dict, validation: di
           "a ConfigError (behaviour/push_control.py). Scenario `fast-walk` sets both.",
           "",
           f"Machine: {load}. "
-          f"Wall time: training {minutes['train']:.1f} min, validation {minutes['validate']:.1f} min.",
+          f"Run time (sum of the runs' own wall times, timing files, so a resumed call counts every run): training "
+          f"{minutes['train']:.1f} min, validation {minutes['validate']:.1f} min (dribbles; reference walks not "
+          f"timed); this call: {minutes['call']:.1f} min.",
           "",
           "## 1. Training in the kinematic model (same seeds)", "",
           "Commands:", "", *[f"- `{c}`" for c in commands["train"]], "",
@@ -199,21 +208,28 @@ def markdown(*, vmax: float, train_fast: dict, train_paper: dict, validation: di
           "counted at the scene's timeout. " + SIGNIFICANCE_NOTE, ""]
     L += ["## 4. Verdict", ""]
     per = [(scene, s) for scene, s in v["scenes"].items()]
+
+    def how_many(key: str) -> str:
+        k = sum(1 for _, s in per if s[key])
+        return "in every scene" if k == len(per) else "in no scene" if k == 0 else f"in {k} of {len(per)} scenes"
+
     L.append("- Faster than the paper range at equal or fewer faults: " + (
         "**yes, in every scene**." if v["fast_beats_paper_everywhere"] else
-        "**not in every scene** (" + "; ".join(f"{sc}: {'yes' if s['faster_than_paper'] else 'no'}, Δ t_f "
+        f"**{how_many('faster_than_paper')}** ("
+        + "; ".join(f"{sc}: {'yes' if s['faster_than_paper'] else 'no'}, Δ t_f "
                                               f"{_d(s['fast_vs_paper']['t_f'])} s, Δ faults "
                                               f"{_d(s['fast_vs_paper']['faults'])} pp" for sc, s in per) + ")."))
     L.append("- Beats the best constant: " + (
         "**yes, in every scene**." if v["fast_beats_constants_everywhere"] else
-        "**not in every scene** (" + "; ".join(f"{sc}: {'yes' if s['beats_best_constant'] else 'no'} against "
+        f"**{how_many('beats_best_constant')}** ("
+        + "; ".join(f"{sc}: {'yes' if s['beats_best_constant'] else 'no'} against "
                                               f"{s['best_constant']}, Δ t_f "
                                               f"{_d(s['fast_vs_best_constant']['t_f'])} s"
                                               for sc, s in per) + ")."))
     L.append("- The walk's range itself (constant at the walk's maximum, walk range) against the paper-range "
              "policy: " + ("**faster in every scene** at no significant cost in faults or success." if
                            v["walk_constant_beats_paper_everywhere"] else
-                           "**not faster in every scene** (" + "; ".join(
+                           f"**better {how_many('walk_constant_beats_paper')}** (" + "; ".join(
                                f"{sc}: Δ t_f {_d(s['walk_constant_vs_paper']['t_f'])} s, Δ faults "
                                f"{_d(s['walk_constant_vs_paper']['faults'])} pp" for sc, s in per) + ")."))
     if v["walk_constant_beats_paper_everywhere"] and not v["fast_beats_paper_everywhere"]:

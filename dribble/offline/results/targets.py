@@ -200,7 +200,6 @@ def fast_pushing(ctx: Context) -> None:
     ctx.dribble("train", "--model", "M1-fast", "--scenario", "fast-walk", *FAST_TRAIN, "--no-baselines",
                 "--export-policy", exported, "--out", fast, *ctx.sweep_options())
     ctx.dribble("train", "--model", "M1", *FAST_TRAIN, "--out", paper, *ctx.sweep_options())
-    t1 = time.perf_counter()
     out = ctx.work / "validate"
     ctx.dribble("validate", *FAST_VALIDATION, "--pushing", ",".join(fp.controllers(vmax)), "--out", out,
                 *ctx.sweep_options())
@@ -222,6 +221,8 @@ def fast_pushing(ctx: Context) -> None:
                      train_paper=json.loads((paper / "summary.json").read_text()), validation=validation, runs=runs,
                      commands={"train": ctx.commands[:2], "validate": ctx.commands[2]}, shipped_policy=shipped_meta,
                      shipped_greedy=shipped_greedy, reproduced=reproduced,
-                     minutes={"train": (t1 - t0) / 60, "validate": (t2 - t1) / 60}, load=load)
+                     minutes={"train": fp.run_minutes([fast, paper], "timing.json"),
+                              "validate": fp.run_minutes([out], "timing/*.json"), "call": (t2 - t0) / 60},
+                     load=load)
     ctx.write("fast_pushing.md", md)
     ctx.write("fast_pushing.json", json.dumps(fp.as_json(vmax, validation, runs), indent=1, allow_nan=False))

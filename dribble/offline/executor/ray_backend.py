@@ -46,7 +46,7 @@ from .base import (
 from .fingerprint import CODE_ROOT, code_fingerprint
 
 _log = logging.getLogger(__name__)
-RAY_MISSING = "Ray is not installed: pip install 'nao-dribble[cluster]'"
+RAY_MISSING = "Ray is not installed: pip install 'nao-dribble[cluster]' (Python 3.11: Ray 2.61 has no 3.10 wheels)"
 _SINGLE_MACHINE_FLAG = "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"   # "0": Ray's single-machine mode, loopback only
 _POLL_S = 0.5
 

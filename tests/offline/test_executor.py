@@ -285,7 +285,8 @@ def test_without_ray_the_ray_executor_says_how_to_install_it(tmp_path):
             "ex = make_executor('ray', 2)\n"
             "try:\n    ex.start()\nexcept ExecutorError as e:\n    print(e)\n") % str(tmp_path)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT).stdout
-    assert out.strip() == "Ray is not installed: pip install 'nao-dribble[cluster]'"
+    from dribble.offline.executor.ray_backend import RAY_MISSING
+    assert out.strip() == RAY_MISSING and RAY_MISSING.startswith("Ray is not installed: pip install 'nao-dribble[cluster]'")
 
 
 def test_importing_and_using_the_local_executor_does_not_import_ray():

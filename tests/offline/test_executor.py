@@ -286,7 +286,8 @@ def test_without_ray_the_ray_executor_says_how_to_install_it(tmp_path):
             "try:\n    ex.start()\nexcept ExecutorError as e:\n    print(e)\n") % str(tmp_path)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT).stdout
     from dribble.offline.executor.ray_backend import RAY_MISSING
-    assert out.strip() == RAY_MISSING and RAY_MISSING.startswith("Ray is not installed: pip install 'nao-dribble[cluster]'")
+    assert out.strip() == RAY_MISSING
+    assert RAY_MISSING.startswith("Ray is not installed: pip install 'nao-dribble[cluster]'")
 
 
 def test_importing_and_using_the_local_executor_does_not_import_ray():

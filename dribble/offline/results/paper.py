@@ -66,7 +66,11 @@ def _verdict(ok: Optional[bool], missing: str = "") -> str:
     return "reproduced" if ok else "not reproduced"
 
 
-def _missing(key: str) -> str:
+def _missing(key: str, data: Optional[dict] = None) -> str:
+    """Why a claim has no figure: the results file is not made, or it is made without the combinations needed."""
+    if data is not None:
+        return (f"{TARGET_OF[key]} trains only {', '.join(data['combos'])}: this claim needs the other "
+                "combinations")
     return f"not made: `dribble results --only {TARGET_OF[key]}`"
 
 
@@ -108,7 +112,7 @@ def claim_m2r1_slower(data: Optional[dict], key: str) -> tuple[str, str]:
     convergence episodes overlaps [1.5, 2.0] and lies above 1."""
     a, b = _combo(data, "M2-R1"), _combo(data, "M1-R1")
     if a is None or b is None:
-        return "–", _verdict(None, _missing(key))
+        return "–", _verdict(None, _missing(key, data))
     ra, rb = _conv_runs(a), _conv_runs(b)
     if not ra or not rb:
         return (f"M2-R1 {len(ra)}/{a['runs']}, M1-R1 {len(rb)}/{b['runs']} runs converged"), "not reproduced"
@@ -125,7 +129,7 @@ def claim_m2r1_better(data: Optional[dict], key: str) -> tuple[str, str]:
     interval overlapping [5 %, 15 %] and excluding 0."""
     a, b = _combo(data, "M2-R1"), _combo(data, "M1-R1")
     if a is None or b is None or "eval" not in a or "eval" not in b:
-        return "–", _verdict(None, _missing(key))
+        return "–", _verdict(None, _missing(key, data))
     r = bootstrap_ratio(a["eval"]["per_run_fitness"], b["eval"]["per_run_fitness"])
     imp = MeanCI(1 - r.mean, 1 - r.hi, 1 - r.lo, r.n, r.sd)
     text = (f"{_ci(imp, 0, 100, ' %')} better (F {a['eval']['fitness']['mean']:.0f} vs "
@@ -149,7 +153,7 @@ def claim_m1_slower_than_m2(data: Optional[dict], key: str) -> tuple[str, str]:
         slower = MeanCI(q.mean - 1, q.lo - 1, q.hi - 1, q.n, q.sd)
         parts.append(f"{r}: {_ci(slower, 0, 100, ' %')}")
         oks.append(bool(_overlaps(slower, 0.15, 0.20)) and slower.lo > 0)
-    return "; ".join(parts) or "–", _verdict(all(oks) if oks else None, _missing(key) if not oks else "")
+    return "; ".join(parts) or "–", _verdict(all(oks) if oks else None, _missing(key, data) if not oks else "")
 
 
 def _per_run(e: dict, key: str) -> list[float]:
@@ -162,7 +166,7 @@ def claim_m1r1_faults(data: Optional[dict], key: str) -> tuple[str, str]:
     held-out, has an interval overlapping [0.35, 0.65] and lying below 1."""
     if data is None or any(_combo(data, c) is None or "eval" not in _combo(data, c) for c in
                            ("M1-R1", "M1-R2", "M2-R1", "M2-R2")):
-        return "–", _verdict(None, _missing(key))
+        return "–", _verdict(None, _missing(key, data))
     a = _per_run(_combo(data, "M1-R1"), "faults_pct")
     others = [v for c in ("M1-R2", "M2-R1", "M2-R2") for v in _per_run(_combo(data, c), "faults_pct")]
     if not others or sum(others) == 0.0:
@@ -177,7 +181,7 @@ def claim_push_speed(data: Optional[dict], key: str) -> tuple[str, str]:
     the per-run minimum speed's interval overlaps [30, 50] mm/s and that of its ρ overlaps [100, 150] mm."""
     e = _combo(data, "M1-R1")
     if e is None or not e.get("policy"):
-        return "–", _verdict(None, _missing(key))
+        return "–", _verdict(None, _missing(key, data))
     p = e["policy"]
     vmin, rho = _from(p["min_vx_mm_s"]), _from(p["rho_at_min_mm"])
     text = f"minimum {_ci(vmin, 0)} mm/s at ρ {_ci(rho, 0)} mm (M1-R1, per run)"

@@ -18,19 +18,19 @@ calibration:
   ball:
     deceleration_m_s2: 0.4998
   provenance:
-    source: dribble calibrate at 43b3593 on 2026-12-16T04:28:51+00:00 (relative to --baseline logs)
+    source: dribble calibrate at 5c0d98d on 2026-12-16T06:44:36+00:00 (relative to --baseline logs)
     logs:
-    - runs/calibration_logs/acceptance_gap-11.mcap
-    - runs/calibration_logs/acceptance_gap-12.mcap
-    - 'baseline: runs/calibration_logs/nominal-11.mcap'
-    - 'baseline: runs/calibration_logs/nominal-12.mcap'
+    - runs/results/calibration/logs/acceptance_gap-11.mcap
+    - runs/results/calibration/logs/acceptance_gap-12.mcap
+    - 'baseline: runs/results/calibration/logs/nominal-11.mcap'
+    - 'baseline: runs/results/calibration/logs/nominal-12.mcap'
     segments:
-    - 'runs/calibration_logs/acceptance_gap-11.mcap: walk 0.79-20.48 s'
-    - 'runs/calibration_logs/acceptance_gap-12.mcap: walk 0.79-20.48 s'
-    - 'runs/calibration_logs/acceptance_gap-11.mcap: free roll 0.22-1.59 s'
-    - 'runs/calibration_logs/acceptance_gap-12.mcap: free roll 0.22-1.59 s'
-    - 'runs/calibration_logs/acceptance_gap-11.mcap: 387 ball percepts 0.04-15.00 s'
-    - 'runs/calibration_logs/acceptance_gap-12.mcap: 403 ball percepts 0.00-15.10 s'
+    - 'runs/results/calibration/logs/acceptance_gap-11.mcap: walk 0.79-20.48 s'
+    - 'runs/results/calibration/logs/acceptance_gap-12.mcap: walk 0.79-20.48 s'
+    - 'runs/results/calibration/logs/acceptance_gap-11.mcap: free roll 0.22-1.59 s'
+    - 'runs/results/calibration/logs/acceptance_gap-12.mcap: free roll 0.22-1.59 s'
+    - 'runs/results/calibration/logs/acceptance_gap-11.mcap: 387 ball percepts 0.04-15.00 s'
+    - 'runs/results/calibration/logs/acceptance_gap-12.mcap: 403 ball percepts 0.00-15.10 s'
     fits:
     - walk.speed_scale[0] = 0.8629 (95 % CI 0.8518..0.8757, residual rms 5.24, n=4190)
     - walk.speed_bias_x_mm_s = 0.1976 (95 % CI -0.6913..1.139, residual rms 5.24, n=4190)

@@ -53,7 +53,13 @@ def read_validation(path: Path) -> dict:
     """The validation indices table (dribble validate's validation.csv) as {"source", "rows"}."""
     try:
         with path.open(newline="", encoding="utf-8") as f:
-            rows = [{k: _number(v) for k, v in row.items()} for row in csv.DictReader(f)]
+            # the provenance of a published results table comes first as `#` lines (results registry)
+            lines = [line for line in f if not line.startswith("#")]
+        rows = []
+        for n, row in enumerate(csv.DictReader(lines), start=2):
+            if None in row or None in row.values():
+                raise BundleError(f"{path}: validation table row {n} has another number of columns than its header")
+            rows.append({k: _number(v) for k, v in row.items()})
     except FileNotFoundError:
         raise BundleError(f"{path}: validation file not found (--validation)") from None
     except (OSError, UnicodeDecodeError, csv.Error) as exc:

@@ -9,7 +9,7 @@ import math
 import pytest
 
 from dribble.core.paths import PROJECT_ROOT
-from dribble.offline.results.headline import check_slice, entry, read_headlines, run_slice
+from dribble.offline.results.headline import check_slice, entry, read_headlines, run_slice, slice_bounds
 
 HEADLINE = PROJECT_ROOT / "results" / "headline.json"
 #: headline entry -> the results target that publishes it
@@ -43,8 +43,11 @@ def test_the_check_fails_on_a_perturbed_figure(name):
     e = published(name)
     lo, hi = e["slice_interval"]
     assert lo is not None and hi is not None and lo < e["mean"] < hi
+    lo, hi = slice_bounds(e)                                                 # around the same seeds' mean
+    assert lo < e["slice_expected_mean"] < hi
     assert check_slice(e, _expected(e))[0]                                  # the published runs themselves
-    assert check_slice(e, [(lo + hi) / 2.0] * e["slice"]["m"])[0]           # consistent, not identical: passes
+    consistent = [e["slice_expected_mean"] + 0.4 * (hi - lo) * (-1) ** k for k in range(e["slice"]["m"])]
+    assert check_slice(e, consistent)[0]                                    # consistent, not identical: passes
     shift = (hi - lo) + 0.01 * abs(e["mean"])
     for sign in (+1.0, -1.0):
         perturbed = [v + sign * shift for v in _expected(e) if math.isfinite(v)]

@@ -38,7 +38,12 @@ def test_cli_round_trip(tmp_path, capsys):
                                                                    "calibration": _sha(CAL)}
     assert manifest["policy"]["metadata"] == InterpolatedPolicy.load(POLICY).metadata
     rows = manifest["policy"]["validation"]["rows"]
-    assert [r["scene"] for r in rows] == ["scene1", "scene2", "scene3"] and rows[0]["runs"] == 50
+    import csv
+    with VALIDATION.open(newline="") as f:      # the published table: provenance `#` lines, then the CSV
+        table = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    assert [(r["scene"], r["pushing"]) for r in rows] == [(r["scene"], r["pushing"]) for r in table]
+    assert {r["scene"] for r in rows} == {"scene1", "scene2", "scene3"}
+    assert [r["runs"] for r in rows] == [int(r["runs"]) for r in table]
     assert manifest["requires"]["python"] and "numpy" in manifest["requires"]["packages"]
 
     assert main(["bundle", "verify", str(out), "--json"]) == 0
@@ -93,3 +98,14 @@ def test_target_folder_must_be_empty(tmp_path):
     with pytest.raises(BundleError, match="not empty"):
         verified_bundle(out, work)
     assert [p.name for p in work.iterdir()] == ["keep.txt"]
+
+
+def test_a_validation_table_with_provenance_lines_reads_and_a_ragged_one_is_one_clear_error(tmp_path):
+    from dribble.offline.bundle_build import BundleError, read_validation
+    good = tmp_path / "v.csv"
+    good.write_text("# revision: abc\n# command: dribble validate\nscene,runs,t_f_mean_s\nscene1,25,31.9\n")
+    assert read_validation(good)["rows"] == [{"scene": "scene1", "runs": 25, "t_f_mean_s": 31.9}]
+    bad = tmp_path / "bad.csv"
+    bad.write_text("scene,runs,t_f_mean_s\nscene1,25\n")
+    with pytest.raises(BundleError, match="row 2 has another number of columns"):
+        read_validation(bad)

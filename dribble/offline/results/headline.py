@@ -5,9 +5,12 @@ interval — and a *slice*: a small re-run of the same experiment (the first m r
 can afford (tests/offline/test_results_slice.py, ~1 min). The slice passes when it
 
 - reproduces the published values of those seeds exactly (same code, same seeds: a deterministic run), or
-- is statistically consistent with the published figure: its mean lies in the 95 % prediction interval for the
-  mean of m new runs, mean ± t_{0.975, n−1}·sd·√(1/m + 1/n) (`slice_interval`; wider than the published CI of the
-  n-run mean, which a 2- or 3-run slice would miss by chance too often).
+- is statistically consistent with the published figure: its mean lies within the half-width of the 95 %
+  prediction interval for the mean of m runs, t_{0.975, n−1}·sd·√(1/m + 1/n) (`slice_interval` is that interval
+  around the published mean; wider than the published CI of the n-run mean, which a 2- or 3-run slice would miss
+  by chance too often), of the published mean *of the same seeds* (`slice_expected_mean`): the slice re-runs
+  those seeds, so its mean is compared with theirs, not with the mean of all n (which a slice of unlucky seeds
+  may lie outside of even when nothing changed).
 
 So a change of code or physics that moves a headline figure beyond its statistical spread fails the check, and
 says which `dribble results` target to re-make.
@@ -43,6 +46,17 @@ def entry(metric: str, values: Sequence[Optional[float]], slice_recipe: dict, un
             "slice_expected": expected, "slice_expected_mean": sum(ok) / len(ok) if ok else None}
 
 
+def slice_bounds(e: dict) -> tuple[Optional[float], Optional[float]]:
+    """The interval a slice's mean must lie in: the published mean of the slice's seeds ± the half-width of the
+    published 95 % prediction interval for m runs (None, None: no spread or no successful published run)."""
+    lo, hi = e["slice_interval"]
+    centre = e.get("slice_expected_mean")
+    if lo is None or hi is None or centre is None:
+        return None, None
+    half = (hi - lo) / 2.0
+    return centre - half, centre + half
+
+
 def check_slice(e: dict, values: Sequence[float]) -> tuple[bool, str]:
     """(passed, explanation) of a slice's values against its headline entry."""
     vals = [float(v) for v in values]
@@ -58,12 +72,13 @@ def check_slice(e: dict, values: Sequence[float]) -> tuple[bool, str]:
                        f"{e.get('failed_runs', 0)} failed of {e['n'] + e.get('failed_runs', 0)}); values {vals}")
     vals = [v for v in vals if math.isfinite(v)]
     m = sum(vals) / len(vals)
-    lo, hi = e["slice_interval"]
+    lo, hi = slice_bounds(e)
     if lo is None or hi is None:
         return False, f"{e['metric']}: published figure has no spread to compare with"
     ok = lo <= m <= hi
-    return ok, (f"{e['metric']}: slice mean {m:.4g} {e['unit']} {'inside' if ok else 'OUTSIDE'} the published "
-                f"95 % prediction interval [{lo:.4g}, {hi:.4g}] for {len(vals)} runs (published mean "
+    return ok, (f"{e['metric']}: slice mean {m:.4g} {e['unit']} {'inside' if ok else 'OUTSIDE'} "
+                f"[{lo:.4g}, {hi:.4g}], the published mean of the same seeds ± the half-width of the 95 % prediction "
+                f"interval for {len(vals)} runs (published mean "
                 f"{e['mean']:.4g} ± CI [{e['ci95'][0]:.4g}, {e['ci95'][1]:.4g}], n = {e['n']}; made at "
                 f"{e.get('revision')} by target {e.get('target')}); the slice's own runs: {vals}, published "
                 f"for the same seeds: {expected}")
